@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.18)
+project(sss_sphere_explorer VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SSS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(SSS_BUILD_TESTS "Build the Catch2 tests" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+if(SSS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Boost.Math is header-only: used by tests and the naive baseline
+
+add_subdirectory(core)
+add_subdirectory(viewer)
+add_subdirectory(bench)
+
+if(SSS_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  add_subdirectory(tests)
+endif()

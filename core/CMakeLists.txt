@@ -1,0 +1,15 @@
+# The physics core: plain C++, no GL, OpenCL or ImGui.
+add_library(sss_core STATIC
+  parameter_error.cpp
+  medium.cpp
+  geometry.cpp
+  dipole.cpp
+  bessel_blocks.cpp
+  sphere_series.cpp
+  legendre_sum.cpp
+  sphere_profile.cpp
+  materials.cpp
+)
+target_include_directories(sss_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The Reinsch step is written as a*b + c: let the compiler fuse it.
+set_source_files_properties(legendre_sum.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")

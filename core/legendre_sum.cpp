@@ -1,0 +1,123 @@
+#include "legendre_sum.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "sphere_recurrences.h"
+
+namespace sss {
+namespace {
+
+// Per-order constants of the Reinsch step (sphere_recurrences.h), shared by all samples.
+struct OrderTables {
+  std::vector<double> alpha, beta, gamma;
+  OrderTables(const double* c, std::size_t terms) : alpha(terms), beta(terms), gamma(terms) {
+    for (std::size_t k = 1; k < terms; ++k) {
+      const double kd = static_cast<double>(k);
+      alpha[k] = (kd + 1.0) / kd;
+      beta[k] = (2.0 * kd + 1.0) / kd;
+      gamma[k] = c[k] / kd;
+    }
+  }
+};
+
+// One group of kVectors·(lanes of V) samples, all orders, accumulators kept in registers.
+template <class V, int kVectors>
+__attribute__((always_inline)) inline void reinsch_group(const double* c,
+                                                          const OrderTables& tables,
+                                                          std::size_t terms,
+                                                          const double* u, double* out) {
+  constexpr int kLanes = sizeof(V) / sizeof(double);
+  V uu[kVectors], F[kVectors], w[kVectors];
+  for (int v = 0; v < kVectors; ++v) {
+    std::memcpy(&uu[v], u + v * kLanes, sizeof(V));
+    F[v] = V{};
+    w[v] = V{};
+  }
+  const double* alpha = tables.alpha.data();
+  const double* beta = tables.beta.data();
+  const double* gamma = tables.gamma.data();
+  for (std::size_t k = terms - 1; k >= 1; --k) {
+    const double a_k = alpha[k], b_k = beta[k], g_k = gamma[k];
+#pragma GCC unroll 16
+    for (int v = 0; v < kVectors; ++v) SSS_REINSCH_STEP(F[v], w[v], uu[v], a_k, b_k, g_k);
+  }
+  for (int v = 0; v < kVectors; ++v) {
+    const V s = SSS_REINSCH_FINISH(F[v], w[v], c[0]);
+    std::memcpy(out + v * kLanes, &s, sizeof(V));
+  }
+}
+
+template <class V, int kVectors>
+__attribute__((always_inline)) inline void reinsch_all(const double* c, std::size_t terms,
+                                                        const double* u, double* out,
+                                                        std::size_t samples) {
+  constexpr std::size_t kGroup = kVectors * (sizeof(V) / sizeof(double));
+  const OrderTables tables(c, terms);
+  double u_pad[kGroup], out_pad[kGroup];
+  for (std::size_t j0 = 0; j0 < samples; j0 += kGroup) {
+    const std::size_t n = std::min(kGroup, samples - j0);
+    if (n == kGroup) {
+      reinsch_group<V, kVectors>(c, tables, terms, u + j0, out + j0);
+    } else {
+      std::fill(u_pad, u_pad + kGroup, 0.0);
+      std::copy(u + j0, u + j0 + n, u_pad);
+      reinsch_group<V, kVectors>(c, tables, terms, u_pad, out_pad);
+      std::copy(out_pad, out_pad + n, out + j0);
+    }
+  }
+}
+
+typedef double V8 __attribute__((vector_size(64)));
+typedef double V4 __attribute__((vector_size(32)));
+typedef double V2 __attribute__((vector_size(16)));
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx512f"))) void legendre_avx512(const double* c, std::size_t terms,
+                                                        const double* u, double* out,
+                                                        std::size_t samples) {
+  reinsch_all<V8, 8>(c, terms, u, out, samples);
+}
+__attribute__((target("avx2,fma"))) void legendre_avx2(const double* c, std::size_t terms,
+                                                       const double* u, double* out,
+                                                       std::size_t samples) {
+  reinsch_all<V4, 6>(c, terms, u, out, samples);
+}
+#endif
+void legendre_generic(const double* c, std::size_t terms, const double* u, double* out,
+                      std::size_t samples) {
+  reinsch_all<V2, 4>(c, terms, u, out, samples);
+}
+
+}  // namespace
+
+const char* legendre_series_isa() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx512f")) return "avx512f";
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return "avx2+fma";
+#endif
+  return "sse2";
+}
+
+void legendre_series(const double* c, std::size_t terms, const double* u, double* out,
+                     std::size_t samples) {
+  if (samples == 0) return;
+  if (terms == 0) {
+    std::fill(out, out + samples, 0.0);
+    return;
+  }
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx512f")) return legendre_avx512(c, terms, u, out, samples);
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    return legendre_avx2(c, terms, u, out, samples);
+#endif
+  legendre_generic(c, terms, u, out, samples);
+}
+
+std::vector<double> alternating_signs(const std::vector<double>& c) {
+  std::vector<double> out(c);
+  for (std::size_t k = 1; k < out.size(); k += 2) out[k] = -out[k];
+  return out;
+}
+
+}  // namespace sss

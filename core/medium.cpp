@@ -1,0 +1,47 @@
+#include "medium.h"
+
+#include <cmath>
+
+#include "parameter_error.h"
+
+namespace sss {
+
+void validate(const Medium& m) {
+  require_in_range("sigma_s", m.sigma_s_per_mm, Domain::kSigmaSMin, Domain::kSigmaSMax,
+                   "mm^-1");
+  require_in_range("sigma_a", m.sigma_a_per_mm, Domain::kSigmaAMin, Domain::kSigmaAMax,
+                   "mm^-1");
+  require_in_range("eta", m.eta, Domain::kEtaMin, Domain::kEtaMax, "");
+}
+
+MediumQuantities derive(const Medium& m) {
+  validate(m);
+  MediumQuantities q;
+  q.sigma_t_per_mm = m.sigma_s_per_mm + m.sigma_a_per_mm;
+  q.albedo = m.sigma_s_per_mm / q.sigma_t_per_mm;
+  q.diffusion_mm = 1.0 / (3.0 * q.sigma_t_per_mm);
+  q.sigma_tr_per_mm = std::sqrt(3.0 * m.sigma_a_per_mm * q.sigma_t_per_mm);
+  q.z0_mm = 1.0 / q.sigma_t_per_mm;
+  const double eta = m.eta;
+  q.fresnel_diffuse = -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta;
+  q.mismatch = (1.0 + q.fresnel_diffuse) / (1.0 - q.fresnel_diffuse);
+  q.zb_mm = 2.0 * q.mismatch * q.diffusion_mm;
+  return q;
+}
+
+double min_radius_mm(const Medium& m) {
+  return Domain::kRadiusOverZ0Min / (m.sigma_s_per_mm + m.sigma_a_per_mm);
+}
+
+void validate_radius(const Medium& m, double radius_mm) {
+  if (radius_mm == INFINITY) return;
+  require_in_range("radius", radius_mm, min_radius_mm(m), Domain::kRadiusMax, "mm");
+}
+
+std::string to_string(const Medium& m) {
+  return "sigma_s=" + format_number(m.sigma_s_per_mm) +
+         " mm^-1, sigma_a=" + format_number(m.sigma_a_per_mm) +
+         " mm^-1, eta=" + format_number(m.eta);
+}
+
+}  // namespace sss

@@ -1,0 +1,51 @@
+// Medium parameters and the diffusion quantities derived from them (PHYSICS.md §1).
+#pragma once
+
+#include <string>
+
+namespace sss {
+
+// The valid domain of the model; everything outside is refused with a ParameterError.
+struct Domain {
+  static constexpr double kSigmaSMin = 0.01;   // mm^-1
+  static constexpr double kSigmaSMax = 100.0;  // mm^-1
+  static constexpr double kSigmaAMin = 0.0;    // mm^-1 (zero included)
+  static constexpr double kSigmaAMax = 10.0;   // mm^-1
+  static constexpr double kEtaMin = 1.0;
+  static constexpr double kEtaMax = 2.0;
+  static constexpr double kRadiusOverZ0Min = 1.01;  // the source must lie inside the sphere
+  static constexpr double kRadiusMax = 1e4;         // mm; infinity means the half-space
+};
+
+struct Medium {
+  double sigma_s_per_mm = 1.0;  // reduced scattering σs'
+  double sigma_a_per_mm = 0.01; // absorption σa
+  double eta = 1.3;             // relative refractive index n_inside/n_outside
+};
+
+struct MediumQuantities {
+  double sigma_t_per_mm;   // σt' = σs' + σa
+  double albedo;           // α' = σs'/σt'
+  double diffusion_mm;     // D = 1/(3σt')
+  double sigma_tr_per_mm;  // k = sqrt(3 σa σt')
+  double z0_mm;            // depth of the real source, 1/σt'
+  double fresnel_diffuse;  // Fdr(η), [JMLH01] polynomial fit
+  double mismatch;         // A = (1 + Fdr)/(1 − Fdr)
+  double zb_mm;            // extrapolation distance 2AD
+};
+
+// Throws ParameterError naming the first parameter outside Domain.
+void validate(const Medium& medium);
+
+// Validates, then derives §1's quantities.
+MediumQuantities derive(const Medium& medium);
+
+// Smallest radius the sphere model accepts for this medium: 1.01·z0.
+double min_radius_mm(const Medium& medium);
+
+// Throws ParameterError unless radius is +inf (half-space) or in [1.01·z0, 1e4] mm.
+void validate_radius(const Medium& medium, double radius_mm);
+
+std::string to_string(const Medium& medium);
+
+}  // namespace sss

@@ -1,0 +1,48 @@
+// A reflectance profile against geodesic distance: the exact sphere solution with its
+// error estimate, beside the dipole variants. Reflectance per unit source power (mm^-2).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "medium.h"
+
+namespace sss {
+
+struct ProfileOptions {
+  // Truncation: Σ_{m>M} c_m ≤ tolerance · 4π R_free(0), so the truncation error at every
+  // angle is below tolerance × the profile's peak.
+  double tolerance = 1e-16;
+  std::size_t max_terms = std::size_t{1} << 26;
+};
+
+struct Profile {
+  MediumQuantities quantities;
+  double radius_mm = 0;  // +inf: half-space
+  std::vector<double> distance_mm;
+  std::vector<double> exact;           // exact diffusion solution on the sphere
+  std::vector<double> exact_error;     // bound-style estimate of |exact − true|
+  std::vector<double> dipole;          // the paper's dipole on the sphere
+  std::vector<double> planar_dipole;   // eq. (5) at ρ = geodesic distance
+  std::vector<double> chord_dipole;    // eq. (5) at ρ = chord
+  std::size_t terms = 0;               // series terms used (0 for the half-space)
+  double truncation_bound = 0;         // mm^-2, bounds the truncation error everywhere
+  double peak = 0;                     // exact at distance 0
+  bool converged = true;
+
+  // exact is meaningful where it exceeds its error estimate.
+  bool significant(std::size_t i) const { return exact[i] > exact_error[i]; }
+};
+
+// Validates every input (ParameterError names the first bad one).
+Profile sphere_profile(const Medium& medium, double radius_mm,
+                       const std::vector<double>& distances_mm,
+                       const ProfileOptions& options = {});
+
+void validate_options(const ProfileOptions& options);
+
+// Largest geodesic distance on the sphere, π R0 (the double product, as validated).
+double max_distance_mm(double radius_mm);
+
+}  // namespace sss
