@@ -1,0 +1,146 @@
+// Benchmark of the CPU core (not a test): coefficients plus the Reinsch–Clenshaw sum of
+// a 1024-sample profile, medians over repeated runs, with the sum's GFLOP/s against the
+// core's FMA peak measured in the same process. With --readme FILE it rewrites the
+// section between the markers <!-- core-bench:begin --> and <!-- core-bench:end -->.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "geometry.h"
+#include "legendre_sum.h"
+#include "sphere_profile.h"
+#include "sphere_series.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <class F>
+double median_seconds(int runs, F&& f) {
+  std::vector<double> t;
+  for (int i = 0; i < runs; ++i) {
+    const auto start = Clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// Independent FMA chains, enough to cover latency: the attainable FMA peak of one core.
+typedef double V8 __attribute__((vector_size(64)));
+typedef double V4 __attribute__((vector_size(32)));
+template <class V>
+__attribute__((always_inline)) inline double fma_peak_kernel(long iterations) {
+  constexpr int kChains = 16;
+  V acc[kChains];
+  for (int i = 0; i < kChains; ++i) acc[i] = V{} + 1e-3 * i;
+  const V a = V{} + 0.999999, b = V{} + 1e-7;
+  for (long n = 0; n < iterations; ++n) {
+#pragma GCC unroll 16
+    for (int i = 0; i < kChains; ++i) acc[i] = acc[i] * a + b;
+  }
+  double s = 0;
+  for (int i = 0; i < kChains; ++i) s += acc[i][0];
+  return s;
+}
+__attribute__((target("avx512f"))) double fma_avx512(long n) { return fma_peak_kernel<V8>(n); }
+__attribute__((target("avx2,fma"))) double fma_avx2(long n) { return fma_peak_kernel<V4>(n); }
+
+double fma_peak_gflops() {
+  const long iterations = 20'000'000;
+  const bool wide = __builtin_cpu_supports("avx512f");
+  const int lanes = wide ? 8 : 4;
+  volatile double sink = 0;
+  const double t = median_seconds(5, [&] { sink = wide ? fma_avx512(iterations) : fma_avx2(iterations); });
+  (void)sink;
+  return 16.0 * lanes * 2.0 * iterations / t * 1e-9;
+}
+
+struct Row {
+  std::string name;
+  std::size_t terms;
+  double coeff_ms, sum_ms, total_ms, gflops;
+};
+
+Row run_case(const std::string& name, const sss::Medium& medium, double radius_mm, int runs) {
+  const sss::MediumQuantities q = sss::derive(medium);
+  const sss::SphereGeometry g = sss::sphere_geometry(q, radius_mm);
+  const double free0 = sss::free_space_term(q, g, sss::surface_point(0.0, radius_mm));
+  const std::size_t samples = 1024;
+  std::vector<double> u(samples), out(samples);
+  for (std::size_t i = 0; i < samples; ++i) {
+    const double s = 0.5 * M_PI * radius_mm * i / (samples - 1);  // θ ≤ π/2: one pass
+    u[i] = 2.0 * sss::surface_point(s, radius_mm).sin2_half;
+  }
+  sss::SeriesCoefficients series;
+  const double tc = median_seconds(runs, [&] {
+    series = sss::sphere_series_coefficients(q, g, 1e-16 * free0, std::size_t{1} << 26);
+  });
+  const double ts = median_seconds(runs, [&] {
+    sss::legendre_series(series.c.data(), series.c.size(), u.data(), out.data(), samples);
+  });
+  std::vector<double> distances(samples);
+  for (std::size_t i = 0; i < samples; ++i) distances[i] = M_PI * radius_mm * i / (samples - 1);
+  const double tp = median_seconds(runs, [&] { sss::sphere_profile(medium, radius_mm, distances); });
+  const double flops = double(sss::kLegendreFlopsPerTerm) * series.c.size() * samples;
+  return {name, series.c.size(), tc * 1e3, ts * 1e3, tp * 1e3, flops / ts * 1e-9};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string readme;
+  int runs = 21;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--readme") && i + 1 < argc) readme = argv[++i];
+    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::atoi(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: sss-core-bench [--runs N] [--readme README.md]\n");
+      return 2;
+    }
+  }
+  const double peak = fma_peak_gflops();
+  std::vector<Row> rows;
+  for (double radius : {10.0, 100.0, 1000.0, 10000.0})
+    rows.push_back(run_case("sigma_s=1, sigma_a=0.01, R0=" + std::to_string(int(radius)) + " mm",
+                            {1.0, 0.01, 1.3}, radius, runs));
+  rows.push_back(run_case("sigma_s=1, sigma_a=0, R0=10000 mm", {1.0, 0.0, 1.3}, 1e4, std::max(3, runs / 4)));
+
+  std::ostringstream md;
+  md << "One core, " << runs << " runs each, medians; 1024 samples; Reinsch–Clenshaw sum on `"
+     << sss::legendre_series_isa() << "`. Measured FMA peak of one core: "
+     << static_cast<int>(std::lround(peak)) << " GFLOP/s (double).\n\n";
+  md << "| case | terms | coefficients (ms) | sum, 1024 samples (ms) | coefficients + sum (ms) | "
+        "whole profile incl. dipoles (ms) | sum GFLOP/s | % of FMA peak |\n";
+  md << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  char line[512];
+  for (const Row& r : rows) {
+    std::snprintf(line, sizeof line, "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.1f | %.0f%% |\n",
+                  r.name.c_str(), r.terms, r.coeff_ms, r.sum_ms, r.coeff_ms + r.sum_ms,
+                  r.total_ms, r.gflops, 100.0 * r.gflops / peak);
+    md << line;
+  }
+  std::fputs(md.str().c_str(), stdout);
+  if (!readme.empty()) {
+    std::ifstream in(readme);
+    std::stringstream all;
+    all << in.rdbuf();
+    std::string text = all.str();
+    const std::string begin = "<!-- core-bench:begin -->", end = "<!-- core-bench:end -->";
+    const auto b = text.find(begin), e = text.find(end);
+    if (b == std::string::npos || e == std::string::npos || e < b) {
+      std::fprintf(stderr, "sss-core-bench: markers not found in %s\n", readme.c_str());
+      return 1;
+    }
+    text = text.substr(0, b + begin.size()) + "\n" + md.str() + text.substr(e);
+    std::ofstream(readme) << text;
+  }
+  return 0;
+}

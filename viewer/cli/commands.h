@@ -1,0 +1,19 @@
+// The sss-explorer command line: subcommands write to `out` only when they succeed;
+// errors go to `err` and give a non-zero status.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace sss::cli {
+
+// args excludes the program name.
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+int run_profile(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+extern const char* const kProfileHelp;
+extern const char* const kMainHelp;
+
+}  // namespace sss::cli

@@ -1,0 +1,205 @@
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "arguments.h"
+#include "commands.h"
+#include "materials.h"
+#include "parameter_error.h"
+#include "sphere_profile.h"
+
+namespace sss::cli {
+
+const char* const kProfileHelp = R"(NAME
+    sss-explorer profile - reflectance against geodesic distance, exact and dipole
+
+SYNOPSIS
+    sss-explorer profile --sigma-s S --sigma-a A --radius R [--eta E]
+                         (--distances d1,d2,... | --samples N --max-distance D)
+                         [--material NAME --channel r|g|b] [--backend cpu]
+                         [--tolerance T]
+
+OPTIONS
+    --sigma-s S        reduced scattering coefficient sigma_s', mm^-1, in [0.01, 100]
+    --sigma-a A        absorption coefficient sigma_a, mm^-1, in [0, 10] (0 allowed)
+    --eta E            relative refractive index n_inside/n_outside, in [1, 2];
+                       default 1.3
+    --radius R         sphere radius R0, mm, in [1.01 z0, 1e4] with z0 = 1/(S + A);
+                       'inf' for the half-space (then exact = planar dipole)
+    --distances LIST   comma-separated geodesic distances from the entry point, mm,
+                       each in [0, pi R0]
+    --samples N        N evenly spaced distances from 0 to --max-distance (2 <= N <= 1e6)
+    --max-distance D   mm, in (0, pi R0]
+    --material NAME    a measured material of Jensen et al. 2001 (case-insensitive):
+                       Apple, Chicken1, Chicken2, Cream, Ketchup, Marble, Potato,
+                       Skimmilk, Skin1, Skin2, Spectralon, Wholemilk. Sets S, A and E of
+                       the --channel; explicit --sigma-s/--sigma-a/--eta override them.
+    --channel C        r, g or b (default r), with --material
+    --backend B        cpu (the only backend of this build)
+    --tolerance T      truncation tolerance relative to the profile's peak, in
+                       [1e-16, 1e-2]; default 1e-16. The series stops when the bound on
+                       its tail is below T times the peak.
+    --help             this text
+
+OUTPUT
+    CSV on stdout. Lines starting with '#' carry metadata: the command, the resolved and
+    derived parameters, the number of series terms and the truncation bound. Columns:
+      distance_mm     geodesic distance s = R0 theta from the entry point, mm
+      exact           exact diffusion solution on the sphere, mm^-2 per unit power
+      dipole          the paper's dipole on the sphere (real source z0 under the entry
+                      point, image z0 + 2 zb above it, 3-D distances), mm^-2
+      planar_dipole   eq. (5) at rho = s (the half-space), mm^-2
+      chord_dipole    eq. (5) at rho = chord |x_o - x_i| (renderer variant), mm^-2
+      exact_error     estimated bound on |exact - true value|, mm^-2
+      exact_status    ok, or below_error where exact does not exceed exact_error: there
+                      rounding in the series dominates and only |R| <= exact_error is known
+    Reflectances are per unit source power (the paper's convention); multiply by the
+    reduced albedo for Jensen's R_d.
+
+EXIT STATUS
+    0 on success; 2 on invalid input, with a message on stderr naming the parameter, its
+    value and the valid range, and nothing on stdout.
+)";
+
+namespace {
+
+const std::vector<std::string> kValueOptions = {
+    "sigma-s", "sigma-a", "eta",     "radius",  "distances", "samples",
+    "max-distance", "material", "channel", "backend", "tolerance"};
+
+int channel_index(const std::string& c) {
+  if (c == "r" || c == "R") return 0;
+  if (c == "g" || c == "G") return 1;
+  if (c == "b" || c == "B") return 2;
+  throw UsageError("--channel: '" + c + "' is not one of r, g, b");
+}
+
+std::string number_text(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+struct ResolvedProfile {
+  Medium medium;
+  std::string material_note;
+  double radius_mm = 0;
+  std::vector<double> distances;
+  ProfileOptions options;
+};
+
+ResolvedProfile resolve(const Arguments& a) {
+  ResolvedProfile r;
+  bool have_s = false, have_a = false;
+  if (const auto name = a.text("material")) {
+    const Material* m = find_material(*name);
+    if (!m)
+      throw UsageError("--material: unknown material '" + *name + "' (known: " +
+                       material_names() + ")");
+    const std::string channel = a.text("channel").value_or("r");
+    r.medium = m->channel(channel_index(channel));
+    r.material_note = std::string(m->name) + " channel " + channel;
+    have_s = have_a = true;
+  } else if (a.has("channel")) {
+    throw UsageError("--channel needs --material");
+  }
+  if (const auto v = a.number("sigma-s")) r.medium.sigma_s_per_mm = *v, have_s = true;
+  if (const auto v = a.number("sigma-a")) r.medium.sigma_a_per_mm = *v, have_a = true;
+  if (const auto v = a.number("eta")) r.medium.eta = *v;
+  if (!have_s) throw UsageError("missing --sigma-s (or --material)");
+  if (!have_a) throw UsageError("missing --sigma-a (or --material)");
+  const auto radius = a.number("radius");
+  if (!radius) throw UsageError("missing --radius");
+  r.radius_mm = *radius;
+  validate(r.medium);
+  validate_radius(r.medium, r.radius_mm);
+
+  if (const auto backend = a.text("backend"); backend && *backend != "cpu")
+    throw UsageError("--backend: '" + *backend + "' is not available (valid: cpu)");
+  if (const auto t = a.number("tolerance")) r.options.tolerance = *t;
+  validate_options(r.options);
+
+  const bool listed = a.has("distances");
+  const bool sampled = a.has("samples") || a.has("max-distance");
+  if (listed == sampled)
+    throw UsageError("give either --distances or --samples with --max-distance");
+  if (listed) {
+    r.distances = a.number_list("distances");
+  } else {
+    const auto n = a.integer("samples");
+    const auto d = a.number("max-distance");
+    if (!n || !d) throw UsageError("--samples and --max-distance go together");
+    if (*n < 2 || *n > 1000000)
+      throw ParameterError("samples", static_cast<double>(*n), "[2, 1000000]", "");
+    const double limit = std::isinf(r.radius_mm) ? 1e9 : max_distance_mm(r.radius_mm);
+    if (!(*d > 0)) throw ParameterError("max-distance", *d, "(0, " + number_text(limit) + "] mm", "mm");
+    require_in_range("max-distance", *d, 0.0, limit, "mm");
+    for (long long i = 0; i < *n; ++i)
+      r.distances.push_back(i == *n - 1 ? *d : *d * static_cast<double>(i) /
+                                                     static_cast<double>(*n - 1));
+  }
+  return r;
+}
+
+void write_profile(const std::vector<std::string>& args, const ResolvedProfile& r,
+                   const Profile& p, std::ostream& out) {
+  const MediumQuantities& q = p.quantities;
+  out << "# sss-explorer profile: exact diffusion solution on a sphere (arXiv 1010.2623)"
+         " beside the dipole [JMLH01]\n";
+  out << "# command: sss-explorer profile " << quote_command_line(args) << "\n";
+  out << "# medium: " << to_string(r.medium);
+  if (!r.material_note.empty()) out << " (" << r.material_note << ")";
+  out << "; radius=" << format_number(r.radius_mm) << " mm\n";
+  out << "# derived: sigma_t=" << format_number(q.sigma_t_per_mm)
+      << " mm^-1, albedo=" << format_number(q.albedo)
+      << ", D=" << format_number(q.diffusion_mm)
+      << " mm, sigma_tr=" << format_number(q.sigma_tr_per_mm)
+      << " mm^-1, z0=" << format_number(q.z0_mm) << " mm, Fdr=" << format_number(q.fresnel_diffuse)
+      << ", A=" << format_number(q.mismatch) << ", zb=" << format_number(q.zb_mm) << " mm\n";
+  out << "# units: distance in mm; reflectance per unit source power in mm^-2 (paper eq. 5);"
+         " multiply by albedo for Jensen's R_d\n";
+  out << "# series: backend=cpu, precision=double (coefficients in long double), terms="
+      << p.terms << ", truncation_bound=" << format_number(p.truncation_bound)
+      << " mm^-2, tolerance=" << format_number(r.options.tolerance)
+      << ", converged=" << (p.converged ? "yes" : "NO") << "\n";
+  std::size_t unresolved = 0;
+  for (std::size_t i = 0; i < p.exact.size(); ++i) unresolved += !p.significant(i);
+  out << "# below_error samples: " << unresolved << " of " << p.exact.size() << "\n";
+  out << "distance_mm,exact,dipole,planar_dipole,chord_dipole,exact_error,exact_status\n";
+  for (std::size_t i = 0; i < p.exact.size(); ++i) {
+    out << number_text(p.distance_mm[i]) << ',' << number_text(p.exact[i]) << ','
+        << number_text(p.dipole[i]) << ',' << number_text(p.planar_dipole[i]) << ','
+        << number_text(p.chord_dipole[i]) << ',' << number_text(p.exact_error[i]) << ','
+        << (p.significant(i) ? "ok" : "below_error") << '\n';
+  }
+}
+
+}  // namespace
+
+int run_profile(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    const Arguments a(args, kValueOptions, {"help"});
+    if (a.has("help")) {
+      out << kProfileHelp;
+      return 0;
+    }
+    const ResolvedProfile r = resolve(a);
+    const Profile p = sphere_profile(r.medium, r.radius_mm, r.distances, r.options);
+    if (!p.converged) {
+      err << "sss-explorer profile: the series did not converge within " << p.terms
+          << " terms (tail bound " << format_number(p.truncation_bound) << " mm^-2)\n";
+      return 1;
+    }
+    std::ostringstream buffer;  // nothing reaches stdout unless everything succeeded
+    write_profile(args, r, p, buffer);
+    out << buffer.str();
+    return 0;
+  } catch (const UsageError& e) {
+    err << "sss-explorer profile: " << e.what() << "\n";
+  } catch (const ParameterError& e) {
+    err << "sss-explorer profile: " << e.what() << "\n";
+  }
+  return 2;
+}
+
+}  // namespace sss::cli
