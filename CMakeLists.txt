@@ -23,6 +23,7 @@ find_package(Boost 1.74 REQUIRED)  # Boost.Math is header-only: used by tests an
 
 add_subdirectory(core)
 add_subdirectory(viewer)
+add_subdirectory(tests/support)
 add_subdirectory(bench)
 
 if(SSS_BUILD_TESTS)

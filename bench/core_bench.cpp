@@ -1,7 +1,8 @@
 // Benchmark of the CPU core (not a test): coefficients plus the Reinsch–Clenshaw sum of
 // a 1024-sample profile, medians over repeated runs, with the sum's GFLOP/s against the
 // core's FMA peak measured in the same process. With --readme FILE it rewrites the
-// section between the markers <!-- core-bench:begin --> and <!-- core-bench:end -->.
+// sections between the markers <!-- core-bench:begin/end --> (speed) and
+// <!-- core-accuracy:begin/end --> (error against the mpmath reference table).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "geometry.h"
+#include "reference_table.h"
 #include "legendre_sum.h"
 #include "sphere_profile.h"
 #include "sphere_series.h"
@@ -93,6 +95,47 @@ Row run_case(const std::string& name, const sss::Medium& medium, double radius_m
   return {name, series.c.size(), tc * 1e3, ts * 1e3, tp * 1e3, flops / ts * 1e-9};
 }
 
+std::string accuracy_table() {
+  std::ostringstream md;
+  md << "Double CPU path against the 30-digit mpmath table `tests/data/sphere_reference.csv`"
+        " (default tolerance 1e-16). \"max rel\": worst relative error where the reference"
+        " exceeds 1e-3 of the case's peak (contract ≤ 1e-12); \"max abs/peak\": worst"
+        " absolute error below that, over the peak (contract ≤ 1e-15); \"err/estimate\":"
+        " worst true error over the reported `exact_error` (≤ 1: the estimate is honest);"
+        " \"resolved\": samples whose value exceeds its error estimate.\n\n";
+  md << "| case | sigma_s' | sigma_a | eta | R0 (mm) | terms | max rel | max abs/peak | "
+        "err/estimate | resolved |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  double worst_rel = 0, worst_abs = 0;
+  std::string worst_rel_case, worst_abs_case;
+  char line[512];
+  for (const auto& c : sss::test::load_reference(sss::test::default_reference_path())) {
+    const sss::Profile p = sss::sphere_profile(c.medium, c.radius_mm, c.distance_mm);
+    const auto score = sss::test::score_profile(c, p);
+    std::snprintf(line, sizeof line, "| %s | %g | %g | %g | %g | %zu | %.1e | %.1e | %.1e | %zu/%zu |\n",
+                  c.name.c_str(), c.medium.sigma_s_per_mm, c.medium.sigma_a_per_mm,
+                  c.medium.eta, c.radius_mm, p.terms, score.max_relative,
+                  score.max_absolute_of_peak, score.worst_error_over_estimate, score.resolved,
+                  c.exact.size());
+    md << line;
+    if (score.max_relative > worst_rel) worst_rel = score.max_relative, worst_rel_case = c.name;
+    if (score.max_absolute_of_peak > worst_abs)
+      worst_abs = score.max_absolute_of_peak, worst_abs_case = c.name;
+  }
+  std::snprintf(line, sizeof line,
+                "\nWorst relative error %.2e (%s); worst absolute error %.2e of the peak (%s).\n",
+                worst_rel, worst_rel_case.c_str(), worst_abs, worst_abs_case.c_str());
+  md << line;
+  return md.str();
+}
+
+bool replace_section(std::string& text, const std::string& name, const std::string& body) {
+  const std::string begin = "<!-- " + name + ":begin -->", end = "<!-- " + name + ":end -->";
+  const auto b = text.find(begin), e = text.find(end);
+  if (b == std::string::npos || e == std::string::npos || e < b) return false;
+  text = text.substr(0, b + begin.size()) + "\n" + body + text.substr(e);
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -127,19 +170,26 @@ int main(int argc, char** argv) {
                   r.total_ms, r.gflops, 100.0 * r.gflops / peak);
     md << line;
   }
+  std::string accuracy;
+  try {
+    accuracy = accuracy_table();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sss-core-bench: no accuracy table: %s\n", e.what());
+    if (!readme.empty()) return 1;
+  }
   std::fputs(md.str().c_str(), stdout);
+  std::fputs("\n", stdout);
+  std::fputs(accuracy.c_str(), stdout);
   if (!readme.empty()) {
     std::ifstream in(readme);
     std::stringstream all;
     all << in.rdbuf();
     std::string text = all.str();
-    const std::string begin = "<!-- core-bench:begin -->", end = "<!-- core-bench:end -->";
-    const auto b = text.find(begin), e = text.find(end);
-    if (b == std::string::npos || e == std::string::npos || e < b) {
-      std::fprintf(stderr, "sss-core-bench: markers not found in %s\n", readme.c_str());
+    if (!replace_section(text, "core-bench", md.str()) ||
+        !replace_section(text, "core-accuracy", accuracy)) {
+      std::fprintf(stderr, "sss-core-bench: section markers not found in %s\n", readme.c_str());
       return 1;
     }
-    text = text.substr(0, b + begin.size()) + "\n" + md.str() + text.substr(e);
     std::ofstream(readme) << text;
   }
   return 0;

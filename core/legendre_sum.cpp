@@ -11,12 +11,13 @@ namespace {
 // Per-order constants of the Reinsch step (sphere_recurrences.h), shared by all samples.
 struct OrderTables {
   std::vector<double> alpha, beta, gamma;
-  OrderTables(const double* c, std::size_t terms) : alpha(terms), beta(terms), gamma(terms) {
+  OrderTables(const double* c, std::size_t terms, bool alternate)
+      : alpha(terms), beta(terms), gamma(terms) {
     for (std::size_t k = 1; k < terms; ++k) {
       const double kd = static_cast<double>(k);
       alpha[k] = (kd + 1.0) / kd;
       beta[k] = (2.0 * kd + 1.0) / kd;
-      gamma[k] = c[k] / kd;
+      gamma[k] = (alternate && (k & 1) ? -c[k] : c[k]) / kd;
     }
   }
 };
@@ -51,9 +52,9 @@ __attribute__((always_inline)) inline void reinsch_group(const double* c,
 template <class V, int kVectors>
 __attribute__((always_inline)) inline void reinsch_all(const double* c, std::size_t terms,
                                                         const double* u, double* out,
-                                                        std::size_t samples) {
+                                                        std::size_t samples, bool alternate) {
   constexpr std::size_t kGroup = kVectors * (sizeof(V) / sizeof(double));
-  const OrderTables tables(c, terms);
+  const OrderTables tables(c, terms, alternate);
   double u_pad[kGroup], out_pad[kGroup];
   for (std::size_t j0 = 0; j0 < samples; j0 += kGroup) {
     const std::size_t n = std::min(kGroup, samples - j0);
@@ -75,18 +76,18 @@ typedef double V2 __attribute__((vector_size(16)));
 #if defined(__x86_64__) && defined(__GNUC__)
 __attribute__((target("avx512f"))) void legendre_avx512(const double* c, std::size_t terms,
                                                         const double* u, double* out,
-                                                        std::size_t samples) {
-  reinsch_all<V8, 8>(c, terms, u, out, samples);
+                                                        std::size_t samples, bool alternate) {
+  reinsch_all<V8, 8>(c, terms, u, out, samples, alternate);
 }
 __attribute__((target("avx2,fma"))) void legendre_avx2(const double* c, std::size_t terms,
                                                        const double* u, double* out,
-                                                       std::size_t samples) {
-  reinsch_all<V4, 6>(c, terms, u, out, samples);
+                                                       std::size_t samples, bool alternate) {
+  reinsch_all<V4, 6>(c, terms, u, out, samples, alternate);
 }
 #endif
 void legendre_generic(const double* c, std::size_t terms, const double* u, double* out,
-                      std::size_t samples) {
-  reinsch_all<V2, 4>(c, terms, u, out, samples);
+                      std::size_t samples, bool alternate) {
+  reinsch_all<V2, 4>(c, terms, u, out, samples, alternate);
 }
 
 }  // namespace
@@ -100,24 +101,18 @@ const char* legendre_series_isa() {
 }
 
 void legendre_series(const double* c, std::size_t terms, const double* u, double* out,
-                     std::size_t samples) {
+                     std::size_t samples, bool alternate) {
   if (samples == 0) return;
   if (terms == 0) {
     std::fill(out, out + samples, 0.0);
     return;
   }
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (__builtin_cpu_supports("avx512f")) return legendre_avx512(c, terms, u, out, samples);
+  if (__builtin_cpu_supports("avx512f")) return legendre_avx512(c, terms, u, out, samples, alternate);
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-    return legendre_avx2(c, terms, u, out, samples);
+    return legendre_avx2(c, terms, u, out, samples, alternate);
 #endif
-  legendre_generic(c, terms, u, out, samples);
-}
-
-std::vector<double> alternating_signs(const std::vector<double>& c) {
-  std::vector<double> out(c);
-  for (std::size_t k = 1; k < out.size(); k += 2) out[k] = -out[k];
-  return out;
+  legendre_generic(c, terms, u, out, samples, alternate);
 }
 
 }  // namespace sss

@@ -8,12 +8,10 @@
 namespace sss {
 
 // u_j in [0, 1] (θ ≤ π/2; u = 2 sin²(θ/2)). Beyond π/2 use P_k(−x) = (−1)^k P_k(x):
-// alternate the signs of c (alternating_signs) and pass u = 2 cos²(θ/2).
+// pass alternate = true (the sum of (−1)^k c_k) and u = 2 cos²(θ/2).
 // Vectorised across samples; the widest instruction set the CPU has is chosen at run time.
 void legendre_series(const double* c, std::size_t terms, const double* u, double* out,
-                     std::size_t samples);
-
-std::vector<double> alternating_signs(const std::vector<double>& c);
+                     std::size_t samples, bool alternate = false);
 
 // Instruction set the vectorised sum runs with on this CPU ("avx512f", "avx2+fma", "sse2").
 const char* legendre_series_isa();

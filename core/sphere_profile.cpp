@@ -77,11 +77,8 @@ void fill_sphere(const ProfileOptions& options, Profile& p) {
   s_far.resize(u_far.size());
   legendre_series(series.c.data(), series.c.size(), u_near.data(), s_near.data(),
                   u_near.size());
-  if (!u_far.empty()) {
-    const std::vector<double> alternating = alternating_signs(series.c);
-    legendre_series(alternating.data(), alternating.size(), u_far.data(), s_far.data(),
-                    u_far.size());
-  }
+  legendre_series(series.c.data(), series.c.size(), u_far.data(), s_far.data(),
+                  u_far.size(), /*alternate=*/true);
   p.exact.resize(n);
   p.exact_error.resize(n);
   const double series_rounding =

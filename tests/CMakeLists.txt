@@ -1,0 +1,21 @@
+# Catch2 v2 tests through CTest; folders mirror the code they test.
+include(Catch)
+
+add_executable(sss-tests
+  main.cpp
+  core/test_medium.cpp
+  core/test_dipole.cpp
+  core/test_bessel_blocks.cpp
+  core/test_legendre_sum.cpp
+  core/test_sphere_checks.cpp
+  core/test_series_bound.cpp
+  core/test_sphere_reference.cpp
+  viewer/test_profile_command.cpp
+)
+target_include_directories(sss-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sss-tests PRIVATE sss_core sss_cli sss_test_support Catch2::Catch2 Boost::boost)
+catch_discover_tests(sss-tests)
+
+# The real binary, end to end: exit codes, stderr, nothing on stdout for bad input.
+add_test(NAME cli.profile_binary
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/profile_binary_test.sh $<TARGET_FILE:sss-explorer>)

@@ -1,0 +1,82 @@
+#include "reference_table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace sss::test {
+
+long double ReferenceCase::peak() const { return *std::max_element(exact.begin(), exact.end()); }
+
+std::string default_reference_path() {
+  return std::string(SSS_TEST_DATA_DIR) + "/sphere_reference.csv";
+}
+
+std::vector<ReferenceCase> load_reference(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open reference table " + path);
+  std::vector<ReferenceCase> cases;
+  std::map<std::string, std::size_t> index;
+  std::string line;
+  bool header_seen = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!header_seen) {
+      if (line.rfind("case,sigma_s,sigma_a,eta,radius_mm,distance_mm,exact,dipole_sphere,"
+                     "dipole_planar,terms", 0) != 0)
+        throw std::runtime_error("unexpected header in " + path + ": " + line);
+      header_seen = true;
+      continue;
+    }
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    if (f.size() < 10) throw std::runtime_error("short row in " + path + ": " + line);
+    auto [it, inserted] = index.emplace(f[0], cases.size());
+    if (inserted) {
+      ReferenceCase c;
+      c.name = f[0];
+      c.medium = {std::strtod(f[1].c_str(), nullptr), std::strtod(f[2].c_str(), nullptr),
+                  std::strtod(f[3].c_str(), nullptr)};
+      c.radius_mm = std::strtod(f[4].c_str(), nullptr);
+      c.reference_terms = std::strtol(f[9].c_str(), nullptr, 10);
+      cases.push_back(c);
+    }
+    ReferenceCase& c = cases[it->second];
+    c.distance_mm.push_back(std::strtod(f[5].c_str(), nullptr));
+    c.exact.push_back(std::strtold(f[6].c_str(), nullptr));
+    c.dipole_sphere.push_back(std::strtold(f[7].c_str(), nullptr));
+    c.dipole_planar.push_back(std::strtold(f[8].c_str(), nullptr));
+  }
+  if (cases.empty()) throw std::runtime_error("no rows in " + path);
+  return cases;
+}
+
+ReferenceScore score_profile(const ReferenceCase& c, const Profile& p) {
+  // Fractions and tolerances as in tests/tolerances.h (kSignificantFractionOfPeak).
+  constexpr long double kSignificantFraction = 1e-3L;
+  ReferenceScore score;
+  const long double peak = c.peak();
+  for (std::size_t i = 0; i < c.exact.size(); ++i) {
+    const long double error = std::fabs((long double)p.exact[i] - c.exact[i]);
+    if (c.exact[i] > kSignificantFraction * peak) {
+      const double relative = static_cast<double>(error / c.exact[i]);
+      if (relative > score.max_relative) {
+        score.max_relative = relative;
+        score.worst_row = i;
+      }
+    } else {
+      score.max_absolute_of_peak =
+          std::max(score.max_absolute_of_peak, static_cast<double>(error / peak));
+    }
+    score.worst_error_over_estimate = std::max(
+        score.worst_error_over_estimate, static_cast<double>(error / p.exact_error[i]));
+    score.resolved += p.significant(i);
+  }
+  return score;
+}
+
+}  // namespace sss::test
