@@ -1,0 +1,38 @@
+// Every tolerance of the test suite, with the reason it is what it is.
+#pragma once
+
+#include <cfloat>
+
+namespace sss::test {
+
+constexpr double kEps = DBL_EPSILON;
+
+// Issue #2's accuracy contract for the double CPU path against the 30-digit reference:
+// relative where the reference exceeds kSignificantFractionOfPeak of the case's peak,
+// absolute (in units of the peak) below it, where the series sums terms far larger than
+// its result (PHYSICS.md §5).
+constexpr double kReferenceRelative = 1e-12;
+constexpr double kReferenceAbsoluteOfPeak = 1e-15;
+constexpr double kSignificantFractionOfPeak = 1e-3;
+
+// Closed-form dipoles in double: a handful of roundings in sqrt, exp and four products;
+// 16 ε covers them with room (exp itself is within 1 ulp in glibc).
+constexpr double kClosedFormRelative = 16 * kEps;
+
+// Bounded Bessel blocks in long double against Boost.Math in long double at moderate
+// arguments: Boost's I_ν, K_ν are good to a few hundred long-double ulps (≈1e-17) there,
+// and ratios of two of them double that; 1e-15 is two decades above, far below double ε
+// times the orders involved, so a wrong recurrence or start value cannot hide in it.
+constexpr double kBlocksRelative = 1e-15;
+
+// Kelvin limit σa = 0: c_m against m r'^m R0^{m−1}/R^{2m+1} in long double. The series
+// value is rounded once to double (ε/2); the long-double products add ≲ m·1e-19. 2 ε.
+constexpr double kKelvinRelative = 2 * kEps;
+
+// Flux by quadrature of the computed profile (composite 20-point Gauss–Legendre on
+// geometrically graded panels) against the closed form: the quadrature itself is good to
+// ~1e-13 on these smooth profiles (checked by halving the panels), so 1e-11 separates it
+// from any modelling error, which shows at 1e-4 or more (a missing term, a wrong sign).
+constexpr double kFluxRelative = 1e-11;
+
+}  // namespace sss::test

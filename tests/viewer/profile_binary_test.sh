@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The real sss-explorer binary: exit status, stdout and stderr of `profile`.
+set -u
+bin=$1
+fail() { echo "FAIL: $*"; exit 1; }
+
+out=$("$bin" profile --material Potato --channel g --radius 10 --distances 0,1,2) ||
+  fail "good profile exited $?"
+grep -q '^distance_mm,exact,dipole' <<<"$out" || fail "header missing"
+[ "$(grep -vc '^#' <<<"$out")" -eq 4 ] || fail "expected header + 3 rows"
+
+out=$("$bin" profile --sigma-s 1 --sigma-a -2 --radius 10 --distances 1 2>/tmp/sss_err.$$)
+status=$?
+err=$(cat /tmp/sss_err.$$); rm -f /tmp/sss_err.$$
+[ "$status" -eq 2 ] || fail "bad sigma_a exited $status, expected 2"
+[ -z "$out" ] || fail "bad input printed to stdout: $out"
+grep -q 'sigma_a = -2 mm^-1 is outside the valid range \[0, 10 mm^-1\]' <<<"$err" ||
+  fail "message was: $err"
+
+"$bin" profile --help | grep -q -- '--max-distance' || fail "--help lacks --max-distance"
+"$bin" frobnicate >/dev/null 2>&1 && fail "unknown command accepted"
+echo "profile binary: 4 passed, 0 failed"

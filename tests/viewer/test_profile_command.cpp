@@ -1,0 +1,197 @@
+// (d) bad input refused with the right message; (e) the profile command end to end.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/arguments.h"
+#include "cli/commands.h"
+#include "reference_table.h"
+#include "sphere_profile.h"
+#include "tolerances.h"
+
+using namespace sss;
+
+namespace {
+
+struct Run {
+  int status;
+  std::string out, err;
+};
+
+Run run_profile(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  std::vector<std::string> all = {"profile"};
+  all.insert(all.end(), args.begin(), args.end());
+  const int status = cli::run(all, out, err);
+  return {status, out.str(), err.str()};
+}
+
+struct Csv {
+  std::vector<std::string> comments;
+  std::string header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+Csv parse(const std::string& text) {
+  Csv csv;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("#", 0) == 0) {
+      csv.comments.push_back(line);
+    } else if (csv.header.empty()) {
+      csv.header = line;
+    } else {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+      csv.rows.push_back(cells);
+    }
+  }
+  return csv;
+}
+
+void require_refusal(const std::vector<std::string>& args, const std::string& message) {
+  const Run r = run_profile(args);
+  INFO("args: " << cli::quote_command_line(args) << "\nstderr: " << r.err);
+  CHECK(r.status == 2);
+  CHECK(r.out.empty());
+  CHECK_THAT(r.err, Catch::Contains(message));
+}
+
+const std::vector<std::string> kGood = {"--sigma-s", "1", "--sigma-a", "0.01", "--radius", "10"};
+
+std::vector<std::string> with(std::vector<std::string> base, const std::vector<std::string>& more) {
+  base.insert(base.end(), more.begin(), more.end());
+  return base;
+}
+
+}  // namespace
+
+TEST_CASE("profile prints the contract's CSV", "[cli][profile]") {
+  const Run r = run_profile(with(kGood, {"--distances", "0,1,2.5,31.41"}));
+  REQUIRE(r.status == 0);
+  CHECK(r.err.empty());
+  const Csv csv = parse(r.out);
+  CHECK(csv.header.rfind("distance_mm,exact,dipole,", 0) == 0);
+  REQUIRE(csv.rows.size() == 4);
+  CHECK(csv.rows[2][0] == "2.5");
+  // The same numbers as the core, to the last digit (%.17g round-trips).
+  const Profile p = sphere_profile({1.0, 0.01, 1.3}, 10.0, {0, 1, 2.5, 31.41});
+  for (std::size_t i = 0; i < 4; ++i) {
+    CHECK(std::stod(csv.rows[i][1]) == p.exact[i]);
+    CHECK(std::stod(csv.rows[i][2]) == p.dipole[i]);
+    CHECK(csv.rows[i].back() == "ok");
+  }
+  bool has_command = false, has_terms = false;
+  for (const auto& c : csv.comments) {
+    has_command |= c.find("# command: sss-explorer profile --sigma-s 1") == 0;
+    has_terms |= c.find("terms=" + std::to_string(p.terms)) != std::string::npos;
+  }
+  CHECK(has_command);
+  CHECK(has_terms);
+}
+
+TEST_CASE("profile agrees with the mpmath reference end to end", "[cli][profile][reference]") {
+  for (const auto& c : test::load_reference(test::default_reference_path())) {
+    if (c.name != "paper_R10" && c.name != "skin1_red") continue;
+    std::string list;
+    for (double d : c.distance_mm) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", d);
+      list += (list.empty() ? "" : ",") + std::string(buf);
+    }
+    char s[40], a[40], e[40], rad[40];
+    std::snprintf(s, sizeof s, "%.17g", c.medium.sigma_s_per_mm);
+    std::snprintf(a, sizeof a, "%.17g", c.medium.sigma_a_per_mm);
+    std::snprintf(e, sizeof e, "%.17g", c.medium.eta);
+    std::snprintf(rad, sizeof rad, "%.17g", c.radius_mm);
+    const Run r = run_profile({"--sigma-s", s, "--sigma-a", a, "--eta", e, "--radius", rad,
+                               "--distances", list});
+    REQUIRE(r.status == 0);
+    const Csv csv = parse(r.out);
+    REQUIRE(csv.rows.size() == c.exact.size());
+    for (std::size_t i = 0; i < c.exact.size(); ++i) {
+      if (c.exact[i] < test::kSignificantFractionOfPeak * c.peak()) continue;
+      CHECK(std::abs(std::stold(csv.rows[i][1]) / c.exact[i] - 1) < test::kReferenceRelative);
+    }
+  }
+}
+
+TEST_CASE("materials are resolved by name and channel", "[cli][profile]") {
+  const Run r = run_profile({"--material", "skin1", "--channel", "b", "--radius", "5",
+                             "--samples", "3", "--max-distance", "2"});
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("sigma_s=1.01 mm^-1, sigma_a=0.48 mm^-1, eta=1.3") &&
+                        Catch::Contains("(Skin1 channel b)"));
+  const Csv csv = parse(r.out);
+  REQUIRE(csv.rows.size() == 3);
+  CHECK(csv.rows[0][0] == "0");
+  CHECK(csv.rows[1][0] == "1");
+  CHECK(csv.rows[2][0] == "2");
+  // An explicit coefficient overrides the material's.
+  const Run o = run_profile({"--material", "Skin1", "--sigma-a", "0", "--radius", "5",
+                             "--distances", "1"});
+  CHECK_THAT(o.out, Catch::Contains("sigma_a=0 mm^-1"));
+}
+
+TEST_CASE("bad input is refused with a message naming parameter, value and range",
+          "[cli][profile][errors]") {
+  require_refusal(with(kGood, {"--sigma-a", "-1", "--distances", "1"}), "given twice");
+  require_refusal({"--sigma-s", "1", "--sigma-a", "-1", "--radius", "10", "--distances", "1"},
+                  "sigma_a = -1 mm^-1 is outside the valid range [0, 10 mm^-1]");
+  require_refusal({"--sigma-s", "abc", "--sigma-a", "0", "--radius", "10", "--distances", "1"},
+                  "--sigma-s: 'abc' is not a number");
+  require_refusal({"--sigma-s", "nan", "--sigma-a", "0", "--radius", "10", "--distances", "1"},
+                  "--sigma-s: 'nan' is not a number");
+  require_refusal({"--sigma-s", "200", "--sigma-a", "0", "--radius", "10", "--distances", "1"},
+                  "sigma_s = 200 mm^-1 is outside the valid range [0.01, 100 mm^-1]");
+  require_refusal({"--sigma-s", "1", "--sigma-a", "0", "--eta", "2.5", "--radius", "10",
+                   "--distances", "1"},
+                  "eta = 2.5 is outside the valid range [1, 2]");
+  require_refusal({"--sigma-s", "1", "--sigma-a", "0", "--radius", "0.5", "--distances", "0"},
+                  "radius = 0.5 mm is outside the valid range [1.01, 10000 mm]");
+  require_refusal(with(kGood, {"--distances", "1,40"}),
+                  "distance = 40 mm is outside the valid range [0, 31.41592653589793 mm]");
+  require_refusal(with(kGood, {"--distances", "1,,2"}), "--distances: '' is not a number");
+  require_refusal(with(kGood, {"--samples", "1", "--max-distance", "2"}),
+                  "samples = 1 is outside the valid range [2, 1000000]");
+  require_refusal(with(kGood, {"--samples", "10", "--max-distance", "0"}), "max-distance");
+  require_refusal(with(kGood, {"--samples", "10"}), "--samples and --max-distance go together");
+  require_refusal(kGood, "give either --distances or --samples");
+  require_refusal(with(kGood, {"--distances", "1", "--tolerance", "0"}),
+                  "tolerance = 0 is outside the valid range [1e-16, 0.01]");
+  require_refusal(with(kGood, {"--distances", "1", "--backend", "gpu"}),
+                  "--backend: 'gpu' is not available");
+  require_refusal(with(kGood, {"--distances", "1", "--colour", "red"}), "unknown option --colour");
+  require_refusal({"--sigma-s", "1", "--radius", "10", "--distances", "1"}, "missing --sigma-a");
+  require_refusal({"--material", "jelly", "--radius", "10", "--distances", "1"},
+                  "unknown material 'jelly'");
+  require_refusal({"--material", "Skin1", "--channel", "x", "--radius", "10", "--distances", "1"},
+                  "--channel: 'x' is not one of r, g, b");
+}
+
+TEST_CASE("--help documents every option with its unit", "[cli][profile]") {
+  const Run r = run_profile({"--help"});
+  REQUIRE(r.status == 0);
+  for (const char* option : {"--sigma-s", "--sigma-a", "--eta", "--radius", "--distances",
+                             "--samples", "--max-distance", "--material", "--channel",
+                             "--backend", "--tolerance"})
+    CHECK_THAT(r.out, Catch::Contains(option));
+  CHECK_THAT(r.out, Catch::Contains("mm^-1") && Catch::Contains("mm^-2"));
+}
+
+TEST_CASE("the half-space and the domain's corners print finite numbers", "[cli][profile]") {
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"--sigma-s", "1", "--sigma-a", "0.01", "--radius", "inf", "--distances", "0,1,1000"},
+           {"--sigma-s", "100", "--sigma-a", "10", "--radius", "1e4", "--samples", "5",
+            "--max-distance", "31415"},
+           {"--sigma-s", "0.01", "--sigma-a", "0", "--eta", "1", "--radius", "1e4",
+            "--samples", "5", "--max-distance", "31415"}}) {
+    const Run r = run_profile(args);
+    INFO(cli::quote_command_line(args) << "\n" << r.err);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.out, !Catch::Contains("nan") && !Catch::Contains("inf,"));
+  }
+}
