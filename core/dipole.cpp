@@ -9,6 +9,7 @@ constexpr double kInv4Pi = 0.07957747154594766788;
 
 // One pole of eq. (5): depth (k + 1/r) e^{−kr}/r², given r².
 double pole(double depth_mm, double k, double r_sq) {
+  if (std::isinf(r_sq)) return 0.0;  // also avoids 0·∞ in e^{−kr} at k = 0
   const double r = std::sqrt(r_sq);
   return depth_mm * (k + 1.0 / r) * std::exp(-k * r) / r_sq;
 }

@@ -92,27 +92,39 @@ void legendre_generic(const double* c, std::size_t terms, const double* u, doubl
 
 }  // namespace
 
-const char* legendre_series_isa() {
+std::vector<std::string> legendre_series_isas() {
+  std::vector<std::string> isas;
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (__builtin_cpu_supports("avx512f")) return "avx512f";
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return "avx2+fma";
+  if (__builtin_cpu_supports("avx512f")) isas.push_back("avx512f");
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) isas.push_back("avx2+fma");
 #endif
-  return "sse2";
+  isas.push_back("sse2");
+  return isas;
 }
 
-void legendre_series(const double* c, std::size_t terms, const double* u, double* out,
-                     std::size_t samples, bool alternate) {
+const char* legendre_series_isa() {
+  static const std::string best = legendre_series_isas().front();
+  return best.c_str();
+}
+
+void legendre_series_with_isa(const std::string& isa, const double* c, std::size_t terms,
+                              const double* u, double* out, std::size_t samples,
+                              bool alternate) {
   if (samples == 0) return;
   if (terms == 0) {
     std::fill(out, out + samples, 0.0);
     return;
   }
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (__builtin_cpu_supports("avx512f")) return legendre_avx512(c, terms, u, out, samples, alternate);
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-    return legendre_avx2(c, terms, u, out, samples, alternate);
+  if (isa == "avx512f") return legendre_avx512(c, terms, u, out, samples, alternate);
+  if (isa == "avx2+fma") return legendre_avx2(c, terms, u, out, samples, alternate);
 #endif
   legendre_generic(c, terms, u, out, samples, alternate);
+}
+
+void legendre_series(const double* c, std::size_t terms, const double* u, double* out,
+                     std::size_t samples, bool alternate) {
+  legendre_series_with_isa(legendre_series_isa(), c, terms, u, out, samples, alternate);
 }
 
 }  // namespace sss

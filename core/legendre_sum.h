@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace sss {
@@ -15,6 +16,13 @@ void legendre_series(const double* c, std::size_t terms, const double* u, double
 
 // Instruction set the vectorised sum runs with on this CPU ("avx512f", "avx2+fma", "sse2").
 const char* legendre_series_isa();
+
+// Every instruction set this CPU can run the sum with, widest first, and the sum forced
+// onto one of them (for tests that hold each path to the rounding model).
+std::vector<std::string> legendre_series_isas();
+void legendre_series_with_isa(const std::string& isa, const double* c, std::size_t terms,
+                              const double* u, double* out, std::size_t samples,
+                              bool alternate = false);
 
 // Rounding model of the sum, checked in tests/core/test_legendre_sum.cpp: in double,
 // |computed − exact| ≤ ε Σ_k (kRoundingsPerTerm + kRoundingsPerOrder·k) |c_k|. Worst-case

@@ -35,7 +35,14 @@ double min_radius_mm(const Medium& m) {
 
 void validate_radius(const Medium& m, double radius_mm) {
   if (radius_mm == INFINITY) return;
-  require_in_range("radius", radius_mm, min_radius_mm(m), Domain::kRadiusMax, "mm");
+  const double lo = min_radius_mm(m);
+  if (radius_mm >= lo && radius_mm <= Domain::kRadiusMax) return;
+  throw ParameterError("radius", radius_mm,
+                       "[" + format_number(lo) + ", " + format_number(Domain::kRadiusMax) +
+                           " mm] (from 1.01 z0, z0 = 1/(sigma_s + sigma_a) = " +
+                           format_number(1.0 / (m.sigma_s_per_mm + m.sigma_a_per_mm)) +
+                           " mm; 'inf' for the half-space)",
+                       "mm");
 }
 
 std::string to_string(const Medium& m) {

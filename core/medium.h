@@ -15,6 +15,7 @@ struct Domain {
   static constexpr double kEtaMax = 2.0;
   static constexpr double kRadiusOverZ0Min = 1.01;  // the source must lie inside the sphere
   static constexpr double kRadiusMax = 1e4;         // mm; infinity means the half-space
+  static constexpr double kHalfSpaceDistanceMax = 1e6;  // mm, on the half-space
 };
 
 struct Medium {

@@ -95,7 +95,9 @@ void fill_sphere(const ProfileOptions& options, Profile& p) {
 
 }  // namespace
 
-double max_distance_mm(double radius_mm) { return M_PI * radius_mm; }
+double max_distance_mm(double radius_mm) {
+  return std::isinf(radius_mm) ? Domain::kHalfSpaceDistanceMax : M_PI * radius_mm;
+}
 
 void validate_options(const ProfileOptions& options) {
   require_in_range("tolerance", options.tolerance, 1e-16, 1e-2, "");
@@ -108,7 +110,7 @@ Profile sphere_profile(const Medium& medium, double radius_mm,
   p.quantities = derive(medium);
   validate_radius(medium, radius_mm);
   validate_options(options);
-  const double max_distance = std::isinf(radius_mm) ? DBL_MAX : max_distance_mm(radius_mm);
+  const double max_distance = max_distance_mm(radius_mm);
   for (double s : distances_mm) require_in_range("distance", s, 0.0, max_distance, "mm");
   p.radius_mm = radius_mm;
   p.distance_mm = distances_mm;

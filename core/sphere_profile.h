@@ -42,7 +42,8 @@ Profile sphere_profile(const Medium& medium, double radius_mm,
 
 void validate_options(const ProfileOptions& options);
 
-// Largest geodesic distance on the sphere, π R0 (the double product, as validated).
+// Largest geodesic distance: π R0 (the double product, as validated) on a sphere,
+// Domain::kHalfSpaceDistanceMax on the half-space.
 double max_distance_mm(double radius_mm);
 
 }  // namespace sss

@@ -1,6 +1,7 @@
 #include "sphere_series.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 
 #include "bessel_blocks.h"
@@ -10,6 +11,8 @@ namespace sss {
 namespace {
 
 using Real = CoefficientReal;
+// The accuracy claims (README, tests) assume the x87/quad long double of Linux.
+static_assert(LDBL_MANT_DIG >= 64, "coefficients need a long double wider than double");
 
 constexpr std::size_t kBlock = 1024;  // orders per backward-recurrence block
 constexpr std::size_t kTailCheckEvery = 8;  // orders between evaluations of the tail bound
@@ -25,15 +28,18 @@ SeriesCoefficients sphere_series_coefficients(const MediumQuantities& q,
                                               const SphereGeometry& g,
                                               double tolerance_abs, std::size_t max_terms) {
   const Real k = q.sigma_tr_per_mm;
-  const Real r_src = g.source_radius_mm, r0 = g.radius_mm, r_bnd = g.boundary_mm;
+  // r' and R from R0 and the depths in long double, and the ratios as 1 − depth/R: rounded
+  // to double they would move z0 and zb by an ulp of R0, i.e. by ε R0/z0 relatively.
+  const Real r0 = g.radius_mm, z0 = q.z0_mm, zb = q.zb_mm;
+  const Real r_src = r0 - z0, r_bnd = r0 + zb;
   // Arguments kr', kR0, kR of s_ν, as squares.
   const Real x_boundary = k * r_bnd;
   const Real x2[3] = {(k * r_src) * (k * r_src), (k * r0) * (k * r0),
                       x_boundary * x_boundary};
   const Real x2_boundary = x2[2];
-  const Real ratio_src = r_src / r_bnd, ratio_srf = r0 / r_bnd;
-  Real rho_src = rho_half(k, r_src, r_bnd, Real(q.z0_mm) + q.zb_mm);
-  Real rho_srf = rho_half(k, r0, r_bnd, q.zb_mm);
+  const Real ratio_src = 1 - (z0 + zb) / r_bnd, ratio_srf = 1 - zb / r_bnd;
+  Real rho_src = rho_half(k, r_src, r_bnd, z0 + zb);
+  Real rho_srf = rho_half(k, r0, r_bnd, zb);
   Real t = x_boundary + 1;  // t_{1/2}(kR)
   const Real prefactor = 1 / std::sqrt(r_src * r0);
   const Real k2_r0 = k * k * r0;

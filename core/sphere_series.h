@@ -21,18 +21,20 @@ SphereGeometry sphere_geometry(const MediumQuantities& q, double radius_mm);
 
 struct SeriesCoefficients {
   std::vector<double> c;     // c_0..c_M (terms = c.size())
-  double tail_bound = 0;     // rigorous-by-construction bound on Σ_{m>M} c_m, see below
+  double tail_bound = 0;     // bound on Σ_{m>M} c_m, see below
   double sum = 0;            // Σ c_m
   double order_weighted_sum = 0;  // Σ m c_m, scales the rounding estimate
   bool converged = false;    // tail_bound ≤ requested absolute tolerance
 };
 
 // Computes c_m in O(M) until the tail bound is below tolerance_abs (in the units of c_m,
-// i.e. 4π mm^-2), or max_terms. The bound uses (2m+1) I_ν K_ν ≤ 1, s_ν decreasing in ν
-// and the step ratio ρ_{ν+1}/ρ_ν non-increasing in ν (checked in the tests):
+// i.e. 4π mm^-2), or max_terms. The bound uses (2m+1) I_ν K_ν ≤ 1 (t_ν ≥ 2ν), s_ν
+// decreasing in ν, and the step ratio of ρ'ρ⁰ non-increasing in ν; the last is not proved
+// here but checked numerically up to every test case's cut (tests/core/test_series_bound):
 //   Σ_{m>M} c_m ≤ P ρ'_{M+1} ρ⁰_{M+1} [ (M + k²R0² s_M(kR0))/(R0(1−Q)) + 1/(R0(1−Q)²) ],
-// P = (r'R0)^{-1/2}, Q the last step ratio of ρ'ρ⁰. Done in long double where the
-// platform has it, so that the O(m) rounding of the products stays below double's ε.
+// P = (r'R0)^{-1/2}, Q the last step ratio of ρ'ρ⁰. Done in long double: the running
+// products of ρ gather one rounding per order, m·2^-64 in all (≈ 20 ε at m = 1e6), which
+// the Legendre rounding model's per-order term covers.
 SeriesCoefficients sphere_series_coefficients(const MediumQuantities& q,
                                               const SphereGeometry& g,
                                               double tolerance_abs, std::size_t max_terms);

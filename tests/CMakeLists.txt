@@ -10,6 +10,7 @@ add_executable(sss-tests
   core/test_sphere_checks.cpp
   core/test_series_bound.cpp
   core/test_sphere_reference.cpp
+  core/test_kelvin_closed_form.cpp
   viewer/test_profile_command.cpp
 )
 target_include_directories(sss-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cfloat>
+#include <cstddef>
 
 namespace sss::test {
 
@@ -26,8 +27,11 @@ constexpr double kClosedFormRelative = 16 * kEps;
 constexpr double kBlocksRelative = 1e-15;
 
 // Kelvin limit σa = 0: c_m against m r'^m R0^{m−1}/R^{2m+1} in long double. The series
-// value is rounded once to double (ε/2); the long-double products add ≲ m·1e-19. 2 ε.
-constexpr double kKelvinRelative = 2 * kEps;
+// value is rounded once to double (ε/2, with pow's own error: 1 ε); the running long-double
+// product of a constant step gathers up to ~1.5 long-double ulps an order, m·1.5·2^-64.
+inline double kelvin_relative(std::size_t m) {
+  return kEps + 1.5 * static_cast<double>(m) * static_cast<double>(LDBL_EPSILON) / 2;
+}
 
 // Flux by quadrature of the computed profile (composite 20-point Gauss–Legendre on
 // geometrically graded panels) against the closed form: the quadrature itself is good to

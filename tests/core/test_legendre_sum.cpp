@@ -61,26 +61,28 @@ TEST_CASE("the sum holds its rounding model from tiny to large angles", "[core][
   // Samples not a multiple of any vector width, so the padded tail group runs too.
   const std::vector<double> u = {0.0, 1e-12, 3e-9, 1e-7, 2.5e-5, 1e-3, 0.02, 0.1,
                                  0.33, 0.5, 0.77, 0.999, 1.0};
+  for (const std::string& isa : legendre_series_isas())
   for (bool alternate : {false, true}) {
     for (std::size_t terms : {40u, 2000u, 20000u}) {
       const double ratio = 1 - 8.0 / terms;  // decays over the whole range
       const auto c = decaying_coefficients(terms, ratio, alternate);
       std::vector<double> out(u.size()), flipped(u.size());
-      legendre_series(c.data(), c.size(), u.data(), out.data(), u.size());
+      legendre_series_with_isa(isa, c.data(), c.size(), u.data(), out.data(), u.size());
       // The alternate flag sums (−1)^k c_k: flipping the signs back gives the same sum.
       std::vector<double> unflipped(c);
       for (std::size_t k = 1; k < terms; k += 2) unflipped[k] = -unflipped[k];
-      legendre_series(unflipped.data(), terms, u.data(), flipped.data(), u.size(), true);
+      legendre_series_with_isa(isa, unflipped.data(), terms, u.data(), flipped.data(), u.size(),
+                               true);
       for (std::size_t i = 0; i < u.size(); ++i) CHECK(flipped[i] == out[i]);
       const double model = rounding_model(c);
       double worst_fraction = 0;
       for (std::size_t i = 0; i < u.size(); ++i) {
         const double error = std::abs(static_cast<double>(Big(out[i]) - reference_sum(c, u[i])));
-        INFO("terms " << terms << " alternate " << alternate << " u " << u[i]);
+        INFO(isa << ": terms " << terms << " alternate " << alternate << " u " << u[i]);
         CHECK(error <= model);
         worst_fraction = std::max(worst_fraction, error / model);
       }
-      WARN("Legendre sum, " << terms << " terms" << (alternate ? " (alternating)" : "")
+      WARN("Legendre sum (" << isa << "), " << terms << " terms" << (alternate ? " (alternating)" : "")
                             << ": worst error / rounding model = " << worst_fraction);
     }
   }

@@ -49,16 +49,25 @@ TEST_CASE("the tail bound is never below the true tail", "[core][series]") {
   }
 }
 
-TEST_CASE("the step ratio of rho'rho0 never increases with the order", "[core][series]") {
-  // The tail bound assumes ρ_{ν+1}/ρ_ν non-increasing in ν for both ratios.
+TEST_CASE("the tail bound's assumptions hold up to every case's cut", "[core][series]") {
+  // The bound assumes the step ratio of ρ'ρ⁰ non-increasing in ν, s_ν(kR0) decreasing in
+  // ν and (2m+1) I_ν K_ν(kR) ≤ 1; checked over all orders the default tolerance uses.
   for (const Case& c : kCases) {
     const MediumQuantities q = derive(c.medium);
     const SphereGeometry g = sphere_geometry(q, c.radius);
-    const std::size_t orders = 6000;
-    const long double k = q.sigma_tr_per_mm;
-    const auto rho_src = rho_sequence(k, g.source_radius_mm, g.boundary_mm,
-                                      (long double)q.z0_mm + q.zb_mm, orders);
-    const auto rho_srf = rho_sequence(k, g.radius_mm, g.boundary_mm, q.zb_mm, orders);
+    const double scale = free_space_term(q, g, surface_point(0.0, c.radius));
+    const std::size_t orders =
+        sphere_series_coefficients(q, g, 1e-16 * scale, std::size_t{1} << 24).c.size() + 2;
+    const long double k = q.sigma_tr_per_mm, r0 = c.radius;
+    const long double r_src = r0 - q.z0_mm, r_bnd = r0 + q.zb_mm;
+    const auto rho_src = rho_sequence(k, r_src, r_bnd, (long double)q.z0_mm + q.zb_mm, orders);
+    const auto rho_srf = rho_sequence(k, r0, r_bnd, q.zb_mm, orders);
+    const auto s_surface = s_sequence(k * r0, orders);
+    const auto ik = ik_sequence(k * r_bnd, orders);
+    for (std::size_t m = 0; m < orders; ++m) {
+      if (m > 0 && s_surface[m] > s_surface[m - 1]) FAIL("s_nu increases at m = " << m);
+      if ((2 * m + 1) * ik[m] > 1 + 1e-18L) FAIL("(2m+1) I K > 1 at m = " << m);
+    }
     long double previous = INFINITY;
     std::size_t violations = 0;
     for (std::size_t m = 0; m + 1 < orders; ++m) {
@@ -67,7 +76,7 @@ TEST_CASE("the step ratio of rho'rho0 never increases with the order", "[core][s
       violations += step > previous * (1 + 1e-17L);
       previous = step;
     }
-    INFO(to_string(c.medium) << ", R0 = " << c.radius);
+    INFO(to_string(c.medium) << ", R0 = " << c.radius << ", orders " << orders);
     CHECK(violations == 0);
   }
 }

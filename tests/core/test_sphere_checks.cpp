@@ -81,8 +81,11 @@ TEST_CASE("flux through the sphere equals the closed form (§4.1)", "[core][sphe
   for (const Case& c : cases) {
     const double expected = static_cast<double>(closed_form_flux(c.medium, c.radius));
     const double computed = flux_by_quadrature(c.medium, c.radius, 1.25);
+    const double finer = flux_by_quadrature(c.medium, c.radius, 1.12);
     INFO(to_string(c.medium) << ", R0 = " << c.radius << ": flux " << computed
-                             << " vs closed form " << expected);
+                             << " (finer panels " << finer << ") vs closed form " << expected);
+    // The quadrature is converged far below the tolerance: finer panels agree to 1e-13.
+    CHECK(std::abs(finer / computed - 1) < 1e-13);
     CHECK(std::abs(computed / expected - 1) < test::kFluxRelative);
     if (c.medium.sigma_a_per_mm == 0) CHECK(std::abs(computed - 1) < test::kFluxRelative);
   }
@@ -95,18 +98,20 @@ TEST_CASE("sigma_a = 0 gives the Kelvin image coefficients (§4.2)", "[core][sph
     const SeriesCoefficients series =
         sphere_series_coefficients(q, g, 1e-30, std::size_t{1} << 22);
     REQUIRE(series.converged);
-    const long double rs = g.source_radius_mm, r0 = g.radius_mm, rb = g.boundary_mm;
-    double worst = 0;
+    const long double r0 = g.radius_mm, rs = r0 - q.z0_mm, rb = r0 + q.zb_mm;
+    double worst = 0;  // in units of the per-order tolerance
     CHECK(series.c[0] == 0.0);
     for (std::size_t m = 1; m < series.c.size(); ++m) {
       // c_m = m r'^m R0^{m−1}/R^{2m+1}
       const long double kelvin =
           m * std::pow(rs / rb, (long double)m) * std::pow(r0 / rb, (long double)m - 1) / (rb * rb);
       if (kelvin < 1e-300L) break;
-      worst = std::max(worst, static_cast<double>(std::fabs(series.c[m] / kelvin - 1)));
+      worst = std::max(worst, static_cast<double>(std::fabs(series.c[m] / kelvin - 1)) /
+                                  test::kelvin_relative(m));
     }
-    INFO("R0 = " << radius << ", terms " << series.c.size());
-    CHECK(worst < test::kKelvinRelative);
+    INFO("R0 = " << radius << ", terms " << series.c.size()
+                 << ", worst error / tolerance " << worst);
+    CHECK(worst <= 1.0);
   }
 }
 

@@ -1,5 +1,7 @@
 #include "reference_table.h"
 
+#include "tolerances.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -56,8 +58,7 @@ std::vector<ReferenceCase> load_reference(const std::string& path) {
 }
 
 ReferenceScore score_profile(const ReferenceCase& c, const Profile& p) {
-  // Fractions and tolerances as in tests/tolerances.h (kSignificantFractionOfPeak).
-  constexpr long double kSignificantFraction = 1e-3L;
+  const long double kSignificantFraction = kSignificantFractionOfPeak;
   ReferenceScore score;
   const long double peak = c.peak();
   for (std::size_t i = 0; i < c.exact.size(); ++i) {

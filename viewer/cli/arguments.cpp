@@ -51,12 +51,14 @@ double parse_number(const std::string& text, const std::string& option) {
   errno = 0;
   const double value = std::strtod(begin, &end);
   const bool complete = end != begin && *end == '\0';
-  // strtod accepts "nan" and hex floats; refuse NaN, keep the message about the text.
-  if (!complete || std::isnan(value) || text.find_first_of("xX") != std::string::npos)
+  // strtod also takes leading blanks, "nan" and hex floats: refuse them.
+  if (!complete || std::isnan(value) || text.find_first_of("xX \t\n") != std::string::npos)
     throw UsageError(option + ": '" + text + "' is not a number");
   if (errno == ERANGE && std::isinf(value))
     throw UsageError(option + ": '" + text + "' overflows a double");
-  return value;
+  if (errno == ERANGE)  // underflow: 1e-400 would silently become 0 or lose digits
+    throw UsageError(option + ": '" + text + "' is too small to represent in double");
+  return value + 0.0;  // −0 reads as 0
 }
 
 std::optional<double> Arguments::number(const std::string& name) const {

@@ -28,10 +28,13 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (command == "profile") return run_profile(rest, out, err);
   if (command == "help" || command == "--help" || command == "-h") {
-    if (!rest.empty() && rest[0] == "profile") {
+    if (rest.empty()) {
+      out << kMainHelp;
+    } else if (rest[0] == "profile") {
       out << kProfileHelp;
     } else {
-      out << kMainHelp;
+      err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: profile)\n";
+      return 2;
     }
     return 0;
   }

@@ -25,7 +25,8 @@ OPTIONS
     --eta E            relative refractive index n_inside/n_outside, in [1, 2];
                        default 1.3
     --radius R         sphere radius R0, mm, in [1.01 z0, 1e4] with z0 = 1/(S + A);
-                       'inf' for the half-space (then exact = planar dipole)
+                       'inf' for the half-space (then exact = planar dipole, and
+                       distances go up to 1e6 mm)
     --distances LIST   comma-separated geodesic distances from the entry point, mm,
                        each in [0, pi R0]
     --samples N        N evenly spaced distances from 0 to --max-distance (2 <= N <= 1e6)
@@ -58,7 +59,8 @@ OUTPUT
 
 EXIT STATUS
     0 on success; 2 on invalid input, with a message on stderr naming the parameter, its
-    value and the valid range, and nothing on stdout.
+    value and the valid range, and nothing on stdout; 1 when the computation itself fails
+    (the series did not converge within its term budget, memory, or stdout not writable).
 )";
 
 namespace {
@@ -131,9 +133,9 @@ ResolvedProfile resolve(const Arguments& a) {
     if (!n || !d) throw UsageError("--samples and --max-distance go together");
     if (*n < 2 || *n > 1000000)
       throw ParameterError("samples", static_cast<double>(*n), "[2, 1000000]", "");
-    const double limit = std::isinf(r.radius_mm) ? 1e9 : max_distance_mm(r.radius_mm);
-    if (!(*d > 0)) throw ParameterError("max-distance", *d, "(0, " + number_text(limit) + "] mm", "mm");
-    require_in_range("max-distance", *d, 0.0, limit, "mm");
+    const double limit = max_distance_mm(r.radius_mm);
+    if (!(*d > 0 && *d <= limit))
+      throw ParameterError("max-distance", *d, "(0, " + format_number(limit) + " mm]", "mm");
     for (long long i = 0; i < *n; ++i)
       r.distances.push_back(i == *n - 1 ? *d : *d * static_cast<double>(i) /
                                                      static_cast<double>(*n - 1));
@@ -174,6 +176,15 @@ void write_profile(const std::vector<std::string>& args, const ResolvedProfile& 
   }
 }
 
+// The option that sets each core parameter, for messages.
+std::string option_for(const std::string& parameter) {
+  if (parameter == "sigma_s") return "--sigma-s";
+  if (parameter == "sigma_a") return "--sigma-a";
+  if (parameter == "distance") return "--distances";
+  if (parameter == "samples" || parameter == "max-distance") return "--" + parameter;
+  return "--" + parameter;  // eta, radius, tolerance
+}
+
 }  // namespace
 
 int run_profile(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -193,11 +204,19 @@ int run_profile(const std::vector<std::string>& args, std::ostream& out, std::os
     std::ostringstream buffer;  // nothing reaches stdout unless everything succeeded
     write_profile(args, r, p, buffer);
     out << buffer.str();
+    out.flush();
+    if (!out) {
+      err << "sss-explorer profile: cannot write the output\n";
+      return 1;
+    }
     return 0;
   } catch (const UsageError& e) {
     err << "sss-explorer profile: " << e.what() << "\n";
   } catch (const ParameterError& e) {
+    err << "sss-explorer profile: " << e.what() << " (" << option_for(e.parameter()) << ")\n";
+  } catch (const std::exception& e) {
     err << "sss-explorer profile: " << e.what() << "\n";
+    return 1;
   }
   return 2;
 }
