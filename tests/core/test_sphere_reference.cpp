@@ -31,6 +31,8 @@ TEST_CASE("exact profile matches the 30-digit reference on every hard case",
       REQUIRE(std::isfinite(p.exact[i]));
       if (c.exact[i] > kSignificantFractionOfPeak * c.peak()) CHECK(p.significant(i));
     }
+    // Only the documented rows may be unresolved in the reference.
+    if (c.name != "paper_R10000") CHECK(s.unresolved_reference == 0);
   }
 }
 
@@ -38,14 +40,19 @@ TEST_CASE("dipoles match the reference's closed forms", "[core][dipole][referenc
   for (const ReferenceCase& c : load_reference(default_reference_path())) {
     const Profile p = sphere_profile(c.medium, c.radius_mm, c.distance_mm);
     const long double peak = c.peak();
+    const MediumQuantities q = derive(c.medium);
     for (std::size_t i = 0; i < c.exact.size(); ++i) {
       INFO(c.name << " at s = " << c.distance_mm[i]);
+      REQUIRE(!std::isnan(c.dipole_sphere[i]));
+      // e^{−kr} has condition number kr: the few ε of rounding in r (r ≤ s + zv) grow by it.
+      const double far = q.sigma_tr_per_mm * (c.distance_mm[i] + q.z0_mm + 2 * q.zb_mm);
+      const double tolerance = kClosedFormRelative + 4 * far * kEps;
       for (auto [computed, expected] :
            {std::pair<double, long double>{p.dipole[i], c.dipole_sphere[i]},
             std::pair<double, long double>{p.planar_dipole[i], c.dipole_planar[i]}}) {
         const long double error = std::fabs(computed - expected);
         if (expected > 1e-300L) {
-          CHECK(static_cast<double>(error / expected) <= kClosedFormRelative);
+          CHECK(static_cast<double>(error / expected) <= tolerance);
         } else {  // below double's normal range: absolute, as for the exact solution
           CHECK(static_cast<double>(error / peak) <= kReferenceAbsoluteOfPeak);
         }

@@ -11,7 +11,12 @@
 
 namespace sss::test {
 
-long double ReferenceCase::peak() const { return *std::max_element(exact.begin(), exact.end()); }
+long double ReferenceCase::peak() const {
+  long double peak = 0;
+  for (long double v : exact)
+    if (!std::isnan(v)) peak = std::max(peak, v);
+  return peak;
+}
 
 std::string default_reference_path() {
   return std::string(SSS_TEST_DATA_DIR) + "/sphere_reference.csv";
@@ -62,8 +67,13 @@ ReferenceScore score_profile(const ReferenceCase& c, const Profile& p) {
   ReferenceScore score;
   const long double peak = c.peak();
   for (std::size_t i = 0; i < c.exact.size(); ++i) {
-    const long double error = std::fabs((long double)p.exact[i] - c.exact[i]);
-    if (c.exact[i] > kSignificantFraction * peak) {
+    const bool unresolved = std::isnan(c.exact[i]);
+    score.unresolved_reference += unresolved;
+    // Unresolved rows: the true value lies in [0, kUnresolvedReferenceBound].
+    const long double error = unresolved
+                                  ? std::fabs((long double)p.exact[i]) + kUnresolvedReferenceBound
+                                  : std::fabs((long double)p.exact[i] - c.exact[i]);
+    if (!unresolved && c.exact[i] > kSignificantFraction * peak) {
       const double relative = static_cast<double>(error / c.exact[i]);
       if (relative > score.max_relative) {
         score.max_relative = relative;

@@ -16,9 +16,11 @@ struct ReferenceCase {
   Medium medium;
   double radius_mm = 0;
   std::vector<double> distance_mm;
+  // exact is NaN where the generator documents it could not resolve the value
+  // (tests/data/README.md: paper_R10000 beyond s = 2970 mm, where R < 1e-230).
   std::vector<long double> exact, dipole_sphere, dipole_planar;  // may be below DBL_MIN
   long reference_terms = 0;
-  long double peak() const;  // max of exact
+  long double peak() const;  // max of the resolved exact values
 };
 
 // Cases in file order. Throws std::runtime_error if the file is missing or malformed.
@@ -33,7 +35,11 @@ struct ReferenceScore {
   double worst_error_over_estimate = 0;  // max |error|/exact_error: ≤ 1 means honest
   std::size_t worst_row = 0;        // index of the row with the largest relative error
   std::size_t resolved = 0;         // samples marked significant
+  std::size_t unresolved_reference = 0;  // NaN reference rows, scored by the bound below
 };
+
+// Upper bound the generator states for the values it leaves as NaN.
+constexpr long double kUnresolvedReferenceBound = 1e-230L;
 
 // Scores `profile` (computed at c.distance_mm) against the reference case.
 ReferenceScore score_profile(const ReferenceCase& c, const Profile& profile);

@@ -163,13 +163,39 @@ TEST_CASE("bad input is refused with a message naming parameter, value and range
   require_refusal(with(kGood, {"--distances", "1", "--tolerance", "0"}),
                   "tolerance = 0 is outside the valid range [1e-16, 0.01]");
   require_refusal(with(kGood, {"--distances", "1", "--backend", "gpu"}),
-                  "--backend: 'gpu' is not available");
+                  "--backend: 'gpu' is not one of cpu, opencl");
+  require_refusal(with(kGood, {"--distances", "1", "--backend", "opencl", "--precision", "half"}),
+                  "--precision: 'half' is not one of double, float");
+  require_refusal(with(kGood, {"--distances", "1", "--precision", "float"}),
+                  "--precision float needs --backend opencl");
+  require_refusal(with(kGood, {"--distances", "1", "--backend", "opencl", "--device", "-1"}),
+                  "device = -1 is outside the valid range [0, 1000]");
   require_refusal(with(kGood, {"--distances", "1", "--colour", "red"}), "unknown option --colour");
   require_refusal({"--sigma-s", "1", "--radius", "10", "--distances", "1"}, "missing --sigma-a");
   require_refusal({"--material", "jelly", "--radius", "10", "--distances", "1"},
                   "unknown material 'jelly'");
   require_refusal({"--material", "Skin1", "--channel", "x", "--radius", "10", "--distances", "1"},
                   "--channel: 'x' is not one of r, g, b");
+  require_refusal({"--sigma-s", "1", "--sigma-a", "1e-400", "--radius", "10", "--distances", "1"},
+                  "--sigma-a: '1e-400' is too small to represent");
+  require_refusal({"--sigma-s", " 1", "--sigma-a", "0", "--radius", "10", "--distances", "1"},
+                  "--sigma-s: ' 1' is not a number");
+  require_refusal({"--sigma-s", "1", "--sigma-a", "0", "--radius", "inf", "--distances", "2e6"},
+                  "distance = 2e+06 mm is outside the valid range [0, 1e+06 mm] (--distances)");
+  // Parameter errors name the option that set them, and the radius says where 1.01 z0 is.
+  require_refusal({"--sigma-s", "1", "--sigma-a", "1", "--radius", "0.3", "--distances", "0"},
+                  "z0 = 1/(sigma_s + sigma_a) = 0.5 mm");
+  require_refusal({"--sigma-s", "1", "--sigma-a", "11", "--radius", "3", "--distances", "0"},
+                  "(--sigma-a)");
+}
+
+TEST_CASE("help for an unknown command is an error", "[cli]") {
+  std::ostringstream out, err;
+  CHECK(cli::run({"help", "frobnicate"}, out, err) == 2);
+  CHECK(out.str().empty());
+  CHECK_THAT(err.str(), Catch::Contains("unknown command 'frobnicate'"));
+  CHECK(cli::run({"help", "profile"}, out, err) == 0);
+  CHECK_THAT(out.str(), Catch::Contains("--max-distance"));
 }
 
 TEST_CASE("--help documents every option with its unit", "[cli][profile]") {
