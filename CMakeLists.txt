@@ -22,6 +22,7 @@ find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Boost.Math is header-only: used by tests and the naive baseline
 
 add_subdirectory(core)
+add_subdirectory(kernels)
 add_subdirectory(viewer)
 add_subdirectory(tests/support)
 add_subdirectory(bench)

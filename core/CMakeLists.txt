@@ -7,6 +7,7 @@ add_library(sss_core STATIC
   bessel_blocks.cpp
   sphere_series.cpp
   legendre_sum.cpp
+  series_summer.cpp
   sphere_profile.cpp
   materials.cpp
 )

@@ -6,6 +6,7 @@
 #include "dipole.h"
 #include "geometry.h"
 #include "legendre_sum.h"
+#include "series_summer.h"
 #include "parameter_error.h"
 #include "sphere_series.h"
 
@@ -16,8 +17,8 @@ constexpr double kInv4Pi = 0.07957747154594766788;
 constexpr double kEps = DBL_EPSILON;
 
 // Rounding of the closed-form free term (sqrt, exp and a few products), in units of ε.
-// The series' share is legendre_sum.h's model; its coefficients carry long-double
-// accuracy, so their one rounding to double is inside kRoundingsPerTerm.
+// The series' share comes from the summer (legendre_sum.h's model on the CPU); the
+// coefficients carry long-double accuracy, so their one rounding to double is inside it.
 constexpr double kFreeTermRoundings = 16;
 
 void fill_dipoles(const MediumQuantities& q, double radius_mm, Profile& p) {
@@ -44,53 +45,78 @@ void fill_half_space(Profile& p) {
   for (std::size_t i = 0; i < p.exact.size(); ++i)
     p.exact_error[i] = kFreeTermRoundings * kEps * p.exact[i];
   p.peak = planar_dipole(p.quantities, 0.0);
+  p.summed_on = "closed form (half-space)";
 }
 
-void fill_sphere(const ProfileOptions& options, Profile& p) {
-  const MediumQuantities& q = p.quantities;
-  const SphereGeometry g = sphere_geometry(q, p.radius_mm);
-  const double free_at_entry = free_space_term(q, g, surface_point(0.0, p.radius_mm));
-  const SeriesCoefficients series = sphere_series_coefficients(
-      q, g, options.tolerance * free_at_entry, options.max_terms);
-  p.terms = series.c.size();
-  p.converged = series.converged;
-  p.truncation_bound = kInv4Pi * series.tail_bound;
-  p.peak = kInv4Pi * (free_at_entry + series.sum);
-
-  // Split the samples: θ ≤ π/2 sums in u = 1 − cos θ, θ > π/2 in u = 1 + cos θ with the
-  // alternating coefficients, so each side keeps its digits near its pole.
-  const std::size_t n = p.distance_mm.size();
-  std::vector<SurfacePoint> points(n);
-  std::vector<double> u_near, u_far, s_near, s_far;
+// The surface points of the distances, split by side: θ ≤ π/2 sums in u = 1 − cos θ,
+// θ > π/2 in u = 1 + cos θ with alternating coefficients, so each side keeps its digits
+// near its pole.
+struct SampleSplit {
+  std::vector<SurfacePoint> points;
   std::vector<std::size_t> near_index, far_index;
-  for (std::size_t i = 0; i < n; ++i) {
-    points[i] = surface_point(p.distance_mm[i], p.radius_mm);
-    if (points[i].sin2_half <= 0.5) {
-      u_near.push_back(2.0 * points[i].sin2_half);
-      near_index.push_back(i);
+};
+
+SampleSplit split_samples(const std::vector<double>& distances, double radius_mm,
+                          SeriesSumRequest& request) {
+  SampleSplit split;
+  for (std::size_t i = 0; i < distances.size(); ++i) {
+    const SurfacePoint sp = surface_point(distances[i], radius_mm);
+    split.points.push_back(sp);
+    if (sp.sin2_half <= 0.5) {
+      request.u_near.push_back(2.0 * sp.sin2_half);
+      split.near_index.push_back(i);
     } else {
-      u_far.push_back(2.0 * points[i].cos2_half);
-      far_index.push_back(i);
+      request.u_far.push_back(2.0 * sp.cos2_half);
+      split.far_index.push_back(i);
     }
   }
-  s_near.resize(u_near.size());
-  s_far.resize(u_far.size());
-  legendre_series(series.c.data(), series.c.size(), u_near.data(), s_near.data(),
-                  u_near.size());
-  legendre_series(series.c.data(), series.c.size(), u_far.data(), s_far.data(),
-                  u_far.size(), /*alternate=*/true);
-  p.exact.resize(n);
-  p.exact_error.resize(n);
-  const double series_rounding =
-      kEps * (kRoundingsPerTerm * series.sum + kRoundingsPerOrder * series.order_weighted_sum);
-  auto finish = [&](std::size_t i, double series_value) {
-    const double free = free_space_term(q, g, points[i]);
-    p.exact[i] = kInv4Pi * (free + series_value);
-    p.exact_error[i] =
-        kInv4Pi * (series.tail_bound + series_rounding + kFreeTermRoundings * kEps * free);
-  };
-  for (std::size_t j = 0; j < near_index.size(); ++j) finish(near_index[j], s_near[j]);
-  for (std::size_t j = 0; j < far_index.size(); ++j) finish(far_index[j], s_far[j]);
+  return split;
+}
+
+void fill_spheres(const ProfileOptions& options, SeriesSummer& summer,
+                  std::vector<Profile>& profiles) {
+  const double radius = profiles[0].radius_mm;
+  std::vector<SeriesCoefficients> series;
+  std::vector<SphereGeometry> geometry;
+  std::vector<double> free_at_entry;
+  for (Profile& p : profiles) {
+    geometry.push_back(sphere_geometry(p.quantities, radius));
+    free_at_entry.push_back(
+        free_space_term(p.quantities, geometry.back(), surface_point(0.0, radius)));
+    series.push_back(sphere_series_coefficients(p.quantities, geometry.back(),
+                                                options.tolerance * free_at_entry.back(),
+                                                options.max_terms));
+  }
+  SeriesSumRequest request;
+  for (std::size_t ch = 0; ch < series.size(); ++ch) {
+    request.channels.push_back(&series[ch]);
+    request.scale.push_back(free_at_entry[ch] + series[ch].sum);
+  }
+  const SampleSplit split = split_samples(profiles[0].distance_mm, radius, request);
+  const SeriesSumResult sums = summer.sum(request);
+
+  for (std::size_t ch = 0; ch < profiles.size(); ++ch) {
+    Profile& p = profiles[ch];
+    const SeriesCoefficients& c = series[ch];
+    p.terms = c.c.size();
+    p.converged = c.converged;
+    p.truncation_bound = kInv4Pi * c.tail_bound;
+    p.peak = kInv4Pi * (free_at_entry[ch] + c.sum);
+    p.summed_on = summer.describe();
+    const std::size_t n = p.distance_mm.size();
+    p.exact.resize(n);
+    p.exact_error.resize(n);
+    auto finish = [&](std::size_t i, double series_value) {
+      const double free = free_space_term(p.quantities, geometry[ch], split.points[i]);
+      p.exact[i] = kInv4Pi * (free + series_value);
+      p.exact_error[i] = kInv4Pi * (c.tail_bound + sums.rounding_bound[ch] +
+                                    kFreeTermRoundings * kEps * free);
+    };
+    for (std::size_t j = 0; j < split.near_index.size(); ++j)
+      finish(split.near_index[j], sums.near[ch][j]);
+    for (std::size_t j = 0; j < split.far_index.size(); ++j)
+      finish(split.far_index[j], sums.far[ch][j]);
+  }
 }
 
 }  // namespace
@@ -103,24 +129,33 @@ void validate_options(const ProfileOptions& options) {
   require_in_range("tolerance", options.tolerance, 1e-16, 1e-2, "");
 }
 
-Profile sphere_profile(const Medium& medium, double radius_mm,
-                       const std::vector<double>& distances_mm,
-                       const ProfileOptions& options) {
-  Profile p;
-  p.quantities = derive(medium);
-  validate_radius(medium, radius_mm);
+std::vector<Profile> sphere_profiles(const std::vector<Medium>& channels, double radius_mm,
+                                     const std::vector<double>& distances_mm,
+                                     const ProfileOptions& options, SeriesSummer* summer) {
+  std::vector<Profile> profiles(channels.size());
+  for (std::size_t ch = 0; ch < channels.size(); ++ch) {
+    profiles[ch].quantities = derive(channels[ch]);
+    validate_radius(channels[ch], radius_mm);
+  }
   validate_options(options);
   const double max_distance = max_distance_mm(radius_mm);
   for (double s : distances_mm) require_in_range("distance", s, 0.0, max_distance, "mm");
-  p.radius_mm = radius_mm;
-  p.distance_mm = distances_mm;
-  fill_dipoles(p.quantities, radius_mm, p);
-  if (std::isinf(radius_mm)) {
-    fill_half_space(p);
-  } else {
-    fill_sphere(options, p);
+  for (Profile& p : profiles) {
+    p.radius_mm = radius_mm;
+    p.distance_mm = distances_mm;
+    fill_dipoles(p.quantities, radius_mm, p);
+    if (std::isinf(radius_mm)) fill_half_space(p);
   }
-  return p;
+  if (profiles.empty() || std::isinf(radius_mm)) return profiles;
+  CpuSeriesSummer cpu;
+  fill_spheres(options, summer ? *summer : cpu, profiles);
+  return profiles;
+}
+
+Profile sphere_profile(const Medium& medium, double radius_mm,
+                       const std::vector<double>& distances_mm,
+                       const ProfileOptions& options) {
+  return sphere_profiles({medium}, radius_mm, distances_mm, options).front();
 }
 
 }  // namespace sss

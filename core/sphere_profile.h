@@ -30,6 +30,7 @@ struct Profile {
   double truncation_bound = 0;         // mm^-2, bounds the truncation error everywhere
   double peak = 0;                     // exact at distance 0
   bool converged = true;
+  std::string summed_on;               // where the series was summed (SeriesSummer)
 
   // exact is meaningful where it exceeds its error estimate.
   bool significant(std::size_t i) const { return exact[i] > exact_error[i]; }
@@ -39,6 +40,14 @@ struct Profile {
 Profile sphere_profile(const Medium& medium, double radius_mm,
                        const std::vector<double>& distances_mm,
                        const ProfileOptions& options = {});
+
+// Several channels (RGB) at one radius and set of distances, the Legendre sums of all of
+// them in one call to `summer` (the CPU when null).
+class SeriesSummer;
+std::vector<Profile> sphere_profiles(const std::vector<Medium>& channels, double radius_mm,
+                                     const std::vector<double>& distances_mm,
+                                     const ProfileOptions& options = {},
+                                     SeriesSummer* summer = nullptr);
 
 void validate_options(const ProfileOptions& options);
 

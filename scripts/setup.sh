@@ -9,6 +9,8 @@ packages=(
   build-essential cmake pkg-config git   # toolchain
   libboost-math-dev                      # Boost.Math (+ Multiprecision, Quadrature): tests, baseline
   catch2                                 # Catch2 v2 tests
+  ocl-icd-opencl-dev opencl-headers      # OpenCL loader and headers (kernels/)
+  pocl-opencl-icd clinfo                 # PoCL: OpenCL on the CPU, so the kernels run anywhere
 )
 
 missing=()

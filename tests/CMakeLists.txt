@@ -20,3 +20,10 @@ catch_discover_tests(sss-tests)
 # The real binary, end to end: exit codes, stderr, nothing on stdout for bad input.
 add_test(NAME cli.profile_binary
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/profile_binary_test.sh $<TARGET_FILE:sss-explorer>)
+
+# OpenCL: its own executable, so that a machine without a device reports it skipped.
+add_executable(sss-opencl-tests kernels/opencl_main.cpp kernels/test_opencl_series.cpp)
+target_include_directories(sss-opencl-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sss-opencl-tests PRIVATE sss_kernels sss_cli sss_test_support Catch2::Catch2)
+add_test(NAME opencl COMMAND sss-opencl-tests)
+set_tests_properties(opencl PROPERTIES SKIP_RETURN_CODE 77)

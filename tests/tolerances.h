@@ -16,6 +16,12 @@ constexpr double kReferenceRelative = 1e-12;
 constexpr double kReferenceAbsoluteOfPeak = 1e-15;
 constexpr double kSignificantFractionOfPeak = 1e-3;
 
+// Issue #3's contract for the float OpenCL path: relative, where the reference exceeds
+// 1e-4 of the peak. (The mixed float/double sum is far inside it: its float part is
+// budgeted at 1e-10 of the peak.)
+constexpr double kFloatRelative = 1e-5;
+constexpr double kFloatSignificantFractionOfPeak = 1e-4;
+
 // Closed-form dipoles in double: a handful of roundings in sqrt, exp and four products;
 // 16 ε covers them with room (exp itself is within 1 ulp in glibc).
 constexpr double kClosedFormRelative = 16 * kEps;

@@ -5,7 +5,7 @@ add_library(sss_cli STATIC
   cli/profile_command.cpp
 )
 target_include_directories(sss_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sss_cli PUBLIC sss_core)
+target_link_libraries(sss_cli PUBLIC sss_core sss_kernels)
 
 add_executable(sss-explorer main.cpp)
 target_link_libraries(sss-explorer PRIVATE sss_cli)

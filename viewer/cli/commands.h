@@ -12,6 +12,7 @@ namespace sss::cli {
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 int run_profile(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int run_devices(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 extern const char* const kProfileHelp;
 extern const char* const kMainHelp;

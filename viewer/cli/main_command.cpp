@@ -1,5 +1,7 @@
 #include "commands.h"
 
+#include "opencl_series.h"
+
 namespace sss::cli {
 
 const char* const kMainHelp = R"(NAME
@@ -7,6 +9,7 @@ const char* const kMainHelp = R"(NAME
 
 SYNOPSIS
     sss-explorer profile [options]     exact sphere solution beside the dipole, as CSV
+    sss-explorer devices               the OpenCL devices, with their indices
     sss-explorer help [COMMAND]        this text, or a command's options
 
 DESCRIPTION
@@ -19,6 +22,24 @@ DESCRIPTION
     Run `sss-explorer help profile` for the options of a command.
 )";
 
+int run_devices(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (!args.empty()) {
+    err << "sss-explorer devices: takes no arguments\n";
+    return 2;
+  }
+  std::string error;
+  const std::vector<OpenClDevice> devices = opencl_devices(&error);
+  if (devices.empty()) {
+    err << "sss-explorer devices: " << error << "\n";
+    return 1;
+  }
+  out << "index,platform,device,type,compute_units,fp64,version\n";
+  for (const OpenClDevice& d : devices)
+    out << d.index << ',' << d.platform << ',' << d.name << ',' << d.type << ','
+        << d.compute_units << ',' << (d.fp64 ? "yes" : "no") << ',' << d.version << '\n';
+  return 0;
+}
+
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (args.empty()) {
     err << kMainHelp;
@@ -27,6 +48,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   const std::string& command = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (command == "profile") return run_profile(rest, out, err);
+  if (command == "devices") return run_devices(rest, out, err);
   if (command == "help" || command == "--help" || command == "-h") {
     if (rest.empty()) {
       out << kMainHelp;
@@ -39,7 +61,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     return 0;
   }
   err << "sss-explorer: unknown command '" << command
-      << "' (commands: profile, help)\n";
+      << "' (commands: profile, devices, help)\n";
   return 2;
 }
 

@@ -1,10 +1,13 @@
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include "arguments.h"
 #include "commands.h"
 #include "materials.h"
+#include "opencl_series.h"
+#include "series_summer.h"
 #include "parameter_error.h"
 #include "sphere_profile.h"
 
@@ -16,8 +19,9 @@ const char* const kProfileHelp = R"(NAME
 SYNOPSIS
     sss-explorer profile --sigma-s S --sigma-a A --radius R [--eta E]
                          (--distances d1,d2,... | --samples N --max-distance D)
-                         [--material NAME --channel r|g|b] [--backend cpu]
-                         [--tolerance T]
+                         [--material NAME --channel r|g|b] [--tolerance T]
+                         [--backend cpu|opencl] [--precision double|float]
+                         [--device N]
 
 OPTIONS
     --sigma-s S        reduced scattering coefficient sigma_s', mm^-1, in [0.01, 100]
@@ -36,7 +40,15 @@ OPTIONS
                        Skimmilk, Skin1, Skin2, Spectralon, Wholemilk. Sets S, A and E of
                        the --channel; explicit --sigma-s/--sigma-a/--eta override them.
     --channel C        r, g or b (default r), with --material
-    --backend B        cpu (the only backend of this build)
+    --backend B        where the series is summed: cpu (default) or opencl. If the
+                       OpenCL device cannot be used (no platform, no such device, no
+                       fp64 for double, a failed build) the CPU path runs instead and
+                       a message on stderr says why
+    --precision P      double (default) or float, for --backend opencl. float sums the
+                       high orders in float and the low ones in double, so that float's
+                       modelled rounding stays below 1e-10 of the peak
+    --device N         OpenCL device index (see `sss-explorer devices`); default
+                       $SSS_OPENCL_DEVICE, else 0
     --tolerance T      truncation tolerance relative to the profile's peak, in
                        [1e-16, 1e-2]; default 1e-16. The series stops when the bound on
                        its tail is below T times the peak.
@@ -66,8 +78,8 @@ EXIT STATUS
 namespace {
 
 const std::vector<std::string> kValueOptions = {
-    "sigma-s", "sigma-a", "eta",     "radius",  "distances", "samples",
-    "max-distance", "material", "channel", "backend", "tolerance"};
+    "sigma-s",  "sigma-a", "eta",     "radius",    "distances", "samples", "max-distance",
+    "material", "channel", "backend", "precision", "device",    "tolerance"};
 
 int channel_index(const std::string& c) {
   if (c == "r" || c == "R") return 0;
@@ -88,6 +100,8 @@ struct ResolvedProfile {
   double radius_mm = 0;
   std::vector<double> distances;
   ProfileOptions options;
+  std::string backend = "cpu", precision = "double";
+  int device = -1;
 };
 
 ResolvedProfile resolve(const Arguments& a) {
@@ -116,8 +130,18 @@ ResolvedProfile resolve(const Arguments& a) {
   validate(r.medium);
   validate_radius(r.medium, r.radius_mm);
 
-  if (const auto backend = a.text("backend"); backend && *backend != "cpu")
-    throw UsageError("--backend: '" + *backend + "' is not available (valid: cpu)");
+  r.backend = a.text("backend").value_or("cpu");
+  if (r.backend != "cpu" && r.backend != "opencl")
+    throw UsageError("--backend: '" + r.backend + "' is not one of cpu, opencl");
+  r.precision = a.text("precision").value_or("double");
+  if (r.precision != "double" && r.precision != "float")
+    throw UsageError("--precision: '" + r.precision + "' is not one of double, float");
+  if (r.backend == "cpu" && r.precision != "double")
+    throw UsageError("--precision float needs --backend opencl (the CPU path is double)");
+  if (const auto d = a.integer("device")) {
+    if (*d < 0 || *d > 1000) throw ParameterError("device", double(*d), "[0, 1000]", "");
+    r.device = static_cast<int>(*d);
+  }
   if (const auto t = a.number("tolerance")) r.options.tolerance = *t;
   validate_options(r.options);
 
@@ -160,7 +184,7 @@ void write_profile(const std::vector<std::string>& args, const ResolvedProfile& 
       << ", A=" << format_number(q.mismatch) << ", zb=" << format_number(q.zb_mm) << " mm\n";
   out << "# units: distance in mm; reflectance per unit source power in mm^-2 (paper eq. 5);"
          " multiply by albedo for Jensen's R_d\n";
-  out << "# series: backend=cpu, precision=double (coefficients in long double), terms="
+  out << "# series: summed on " << p.summed_on << "; coefficients in long double on the CPU; terms="
       << p.terms << ", truncation_bound=" << format_number(p.truncation_bound)
       << " mm^-2, tolerance=" << format_number(r.options.tolerance)
       << ", converged=" << (p.converged ? "yes" : "NO") << "\n";
@@ -195,7 +219,20 @@ int run_profile(const std::vector<std::string>& args, std::ostream& out, std::os
       return 0;
     }
     const ResolvedProfile r = resolve(a);
-    const Profile p = sphere_profile(r.medium, r.radius_mm, r.distances, r.options);
+    std::unique_ptr<SeriesSummer> summer;
+    if (r.backend == "opencl") {
+      OpenClOptions o;
+      o.device = r.device;
+      o.precision = r.precision;
+      o.log = &err;
+      std::string why;
+      summer = make_opencl_summer(o, &why);
+      if (!summer)
+        err << "sss-explorer profile: OpenCL unavailable: " << why
+            << "; falling back to the CPU path (double)\n";
+    }
+    const Profile p =
+        sphere_profiles({r.medium}, r.radius_mm, r.distances, r.options, summer.get()).front();
     if (!p.converged) {
       err << "sss-explorer profile: the series did not converge within " << p.terms
           << " terms (tail bound " << format_number(p.truncation_bound) << " mm^-2)\n";

@@ -1,0 +1,352 @@
+// Benchmarks (not tests), medians over repeated runs, baselines in the same process:
+//  - the CPU core: coefficients plus the Reinsch–Clenshaw sum of a 1024-sample profile,
+//    the sum's GFLOP/s against the core's FMA peak;
+//  - the double path's error against the mpmath reference table;
+//  - OpenCL: the sum kernel's GFLOP/s per core against the CPU core's, the kernel shape
+//    sweep, and whole 3-channel profiles, first call (cold) and steady state.
+// With --readme FILE it rewrites the sections between <!-- NAME:begin --> and
+// <!-- NAME:end --> for NAME = core-bench, core-accuracy, opencl-bench.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+#include <memory>
+#include <unistd.h>
+
+#include "geometry.h"
+#include "reference_table.h"
+#include "legendre_sum.h"
+#include "opencl_series.h"
+#include "series_summer.h"
+#include "sphere_profile.h"
+#include "sphere_series.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <class F>
+double median_seconds(int runs, F&& f) {
+  std::vector<double> t;
+  for (int i = 0; i < runs; ++i) {
+    const auto start = Clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// Independent FMA chains, enough to cover latency: the attainable FMA peak of one core.
+typedef double V8 __attribute__((vector_size(64)));
+typedef double V4 __attribute__((vector_size(32)));
+template <class V>
+__attribute__((always_inline)) inline double fma_peak_kernel(long iterations) {
+  constexpr int kChains = 16;
+  V acc[kChains];
+  for (int i = 0; i < kChains; ++i) acc[i] = V{} + 1e-3 * i;
+  const V a = V{} + 0.999999, b = V{} + 1e-7;
+  for (long n = 0; n < iterations; ++n) {
+#pragma GCC unroll 16
+    for (int i = 0; i < kChains; ++i) acc[i] = acc[i] * a + b;
+  }
+  double s = 0;
+  for (int i = 0; i < kChains; ++i) s += acc[i][0];
+  return s;
+}
+__attribute__((target("avx512f"))) double fma_avx512(long n) { return fma_peak_kernel<V8>(n); }
+__attribute__((target("avx2,fma"))) double fma_avx2(long n) { return fma_peak_kernel<V4>(n); }
+
+double fma_peak_gflops() {
+  const long iterations = 20'000'000;
+  const bool wide = __builtin_cpu_supports("avx512f");
+  const int lanes = wide ? 8 : 4;
+  volatile double sink = 0;
+  const double t = median_seconds(5, [&] { sink = wide ? fma_avx512(iterations) : fma_avx2(iterations); });
+  (void)sink;
+  return 16.0 * lanes * 2.0 * iterations / t * 1e-9;
+}
+
+struct Row {
+  std::string name;
+  std::size_t terms;
+  double coeff_ms, sum_ms, total_ms, gflops;
+};
+
+Row run_case(const std::string& name, const sss::Medium& medium, double radius_mm, int runs) {
+  const sss::MediumQuantities q = sss::derive(medium);
+  const sss::SphereGeometry g = sss::sphere_geometry(q, radius_mm);
+  const double free0 = sss::free_space_term(q, g, sss::surface_point(0.0, radius_mm));
+  const std::size_t samples = 1024;
+  std::vector<double> u(samples), out(samples);
+  for (std::size_t i = 0; i < samples; ++i) {
+    const double s = 0.5 * M_PI * radius_mm * i / (samples - 1);  // θ ≤ π/2: one pass
+    u[i] = 2.0 * sss::surface_point(s, radius_mm).sin2_half;
+  }
+  sss::SeriesCoefficients series;
+  const double tc = median_seconds(runs, [&] {
+    series = sss::sphere_series_coefficients(q, g, 1e-16 * free0, std::size_t{1} << 26);
+  });
+  const double ts = median_seconds(runs, [&] {
+    sss::legendre_series(series.c.data(), series.c.size(), u.data(), out.data(), samples);
+  });
+  std::vector<double> distances(samples);
+  for (std::size_t i = 0; i < samples; ++i) distances[i] = M_PI * radius_mm * i / (samples - 1);
+  const double tp = median_seconds(runs, [&] { sss::sphere_profile(medium, radius_mm, distances); });
+  const double flops = double(sss::kLegendreFlopsPerTerm) * series.c.size() * samples;
+  return {name, series.c.size(), tc * 1e3, ts * 1e3, tp * 1e3, flops / ts * 1e-9};
+}
+
+std::string accuracy_table() {
+  std::ostringstream md;
+  md << "Double CPU path against the 30-digit mpmath table `tests/data/sphere_reference.csv`"
+        " (default tolerance 1e-16). \"max rel\": worst relative error where the reference"
+        " exceeds 1e-3 of the case's peak (contract ≤ 1e-12); \"max abs/peak\": worst"
+        " absolute error below that, over the peak (contract ≤ 1e-15); \"err/estimate\":"
+        " worst true error over the reported `exact_error` (≤ 1: the estimate is honest);"
+        " \"resolved\": samples whose value exceeds its error estimate.\n\n";
+  md << "| case | sigma_s' | sigma_a | eta | R0 (mm) | terms | max rel | max abs/peak | "
+        "err/estimate | resolved |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  double worst_rel = 0, worst_abs = 0;
+  std::string worst_rel_case, worst_abs_case;
+  char line[512];
+  for (const auto& c : sss::test::load_reference(sss::test::default_reference_path())) {
+    const sss::Profile p = sss::sphere_profile(c.medium, c.radius_mm, c.distance_mm);
+    const auto score = sss::test::score_profile(c, p);
+    std::snprintf(line, sizeof line, "| %s | %g | %g | %g | %g | %zu | %.1e | %.1e | %.1e | %zu/%zu |\n",
+                  c.name.c_str(), c.medium.sigma_s_per_mm, c.medium.sigma_a_per_mm,
+                  c.medium.eta, c.radius_mm, p.terms, score.max_relative,
+                  score.max_absolute_of_peak, score.worst_error_over_estimate, score.resolved,
+                  c.exact.size());
+    md << line;
+    if (score.max_relative > worst_rel) worst_rel = score.max_relative, worst_rel_case = c.name;
+    if (score.max_absolute_of_peak > worst_abs)
+      worst_abs = score.max_absolute_of_peak, worst_abs_case = c.name;
+  }
+  std::snprintf(line, sizeof line,
+                "\nWorst relative error %.2e (%s); worst absolute error %.2e of the peak (%s).\n",
+                worst_rel, worst_rel_case.c_str(), worst_abs, worst_abs_case.c_str());
+  md << line;
+  return md.str();
+}
+
+// ---- OpenCL ----------------------------------------------------------------------------
+
+struct SumSetup {
+  std::vector<sss::SeriesCoefficients> series;
+  sss::SeriesSumRequest request;
+  double flops = 0;
+};
+
+// Skin1's three channels at R0 = 1000 mm, 1024 samples over the whole sphere.
+const std::vector<sss::Medium> kSkin1 = {{0.74, 0.032, 1.3}, {0.88, 0.17, 1.3}, {1.01, 0.48, 1.3}};
+const std::vector<sss::Medium> kPaperRgb = {{1.0, 0.01, 1.3}, {1.0, 0.01, 1.3}, {1.0, 0.01, 1.3}};
+
+std::vector<double> whole_sphere(double radius, std::size_t n) {
+  std::vector<double> s(n);
+  for (std::size_t i = 0; i < n; ++i) s[i] = M_PI * radius * i / (n - 1);
+  return s;
+}
+
+SumSetup sum_setup(const std::vector<sss::Medium>& media, double radius) {
+  SumSetup setup;
+  for (const sss::Medium& m : media) {
+    const sss::MediumQuantities q = sss::derive(m);
+    const sss::SphereGeometry g = sss::sphere_geometry(q, radius);
+    const double free0 = sss::free_space_term(q, g, sss::surface_point(0.0, radius));
+    setup.series.push_back(sss::sphere_series_coefficients(q, g, 1e-16 * free0, 1 << 26));
+    setup.request.scale.push_back(free0 + setup.series.back().sum);
+  }
+  for (const auto& s : setup.series) setup.request.channels.push_back(&s);
+  for (double d : whole_sphere(radius, 1024)) {
+    const sss::SurfacePoint p = sss::surface_point(d, radius);
+    if (p.sin2_half <= 0.5) setup.request.u_near.push_back(2 * p.sin2_half);
+    else setup.request.u_far.push_back(2 * p.cos2_half);
+  }
+  for (const auto& s : setup.series) setup.flops += double(sss::kLegendreFlopsPerTerm) * s.c.size() * 1024;
+  return setup;
+}
+
+std::unique_ptr<sss::SeriesSummer> opencl(const std::string& precision, int accumulators = 8,
+                                          std::size_t local = 2) {
+  sss::OpenClOptions o;
+  o.precision = precision;
+  o.accumulators = accumulators;
+  o.local_size = local;
+  std::string why;
+  auto s = sss::make_opencl_summer(o, &why);
+  if (!s) std::fprintf(stderr, "sss-bench: OpenCL %s unavailable: %s\n", precision.c_str(), why.c_str());
+  return s;
+}
+
+// First sphere_profiles call of a fresh process (context, build, sum), in ms, run as a
+// child so that nothing is warm; cache_dir empty means PoCL's default kernel cache.
+double first_call_ms(const char* self, const std::string& precision, const std::string& cache_dir) {
+  std::string command;
+  if (!cache_dir.empty()) command = "POCL_CACHE_DIR=" + cache_dir + " ";
+  command += std::string(self) + " --first-call " + precision;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return NAN;
+  double ms = NAN;
+  if (std::fscanf(pipe, "%lf", &ms) != 1) ms = NAN;
+  pclose(pipe);
+  return ms;
+}
+
+int run_first_call(const std::string& precision) {
+  const auto start = Clock::now();
+  auto summer = opencl(precision);
+  if (!summer) return 1;
+  sss::sphere_profiles(kSkin1, 1000.0, whole_sphere(1000.0, 1024), {}, summer.get());
+  std::printf("%.3f\n", std::chrono::duration<double>(Clock::now() - start).count() * 1e3);
+  return 0;
+}
+
+std::string opencl_table(const char* self, int runs) {
+  std::ostringstream md;
+  std::string why;
+  const auto devices = sss::opencl_devices(&why);
+  if (devices.empty()) return "No OpenCL device on this machine (" + why + ").\n";
+  const sss::OpenClDevice& d = devices[0];
+  const SumSetup setup = sum_setup(kSkin1, 1000.0);
+  char line[512];
+  sss::CpuSeriesSummer cpu;
+  const double t_cpu = median_seconds(runs, [&] { cpu.sum(setup.request); });
+  md << "Device 0: " << d.name << " (" << d.platform << ", " << d.compute_units
+     << " compute units). Skin1 RGB at R0 = 1000 mm, 1024 samples over the whole sphere, "
+     << setup.series[0].c.size() << "/" << setup.series[1].c.size() << "/"
+     << setup.series[2].c.size() << " terms; " << runs << " runs each, medians. GFLOP/s count "
+     << sss::kLegendreFlopsPerTerm << " flops per term and sample; the OpenCL sum includes its "
+     "uploads and read-back.\n\n";
+  md << "| series sum, 3 channels | time (ms) | GFLOP/s | cores | GFLOP/s per core | per core vs CPU core |\n"
+        "|---|---:|---:|---:|---:|---:|\n";
+  const double cpu_rate = setup.flops / t_cpu * 1e-9;
+  std::snprintf(line, sizeof line, "| CPU core, double (`%s`) | %.3f | %.1f | 1 | %.1f | 100%% |\n",
+                sss::legendre_series_isa(), t_cpu * 1e3, cpu_rate, cpu_rate);
+  md << line;
+  for (const char* precision : {"double", "float"}) {
+    auto summer = opencl(precision);
+    if (!summer) continue;
+    summer->sum(setup.request);  // warm
+    const double t = median_seconds(runs, [&] { summer->sum(setup.request); });
+    const double rate = setup.flops / t * 1e-9, per_core = rate / d.compute_units;
+    std::snprintf(line, sizeof line, "| OpenCL %s | %.3f | %.1f | %u | %.1f | %.0f%% |\n",
+                  summer->describe().c_str(), t * 1e3, rate, d.compute_units, per_core,
+                  100 * per_core / cpu_rate);
+    md << line;
+  }
+
+  md << "\nKernel shape on this device (double, same problem): independent accumulator "
+        "vectors per work-item × work-items per work-group.\n\n| accumulators | local size | time (ms) | GFLOP/s |\n|---:|---:|---:|---:|\n";
+  for (int acc : {1, 2, 4, 8}) {
+    for (std::size_t local : {1, 2, 4}) {
+      auto summer = opencl("double", acc, local);
+      if (!summer) continue;
+      summer->sum(setup.request);
+      const double t = median_seconds(std::max(3, runs / 3), [&] { summer->sum(setup.request); });
+      std::snprintf(line, sizeof line, "| %d | %zu | %.3f | %.1f |\n", acc, local, t * 1e3,
+                    setup.flops / t * 1e-9);
+      md << line;
+    }
+  }
+
+  md << "\nWhole 3-channel profile (coefficients on the CPU, sums where named, dipoles), "
+        "Skin1 at R0 = 1000 mm, 1024 samples:\n\n| path | first call of a process (ms) | steady state (ms) |\n|---|---:|---:|\n";
+  const auto distances = whole_sphere(1000.0, 1024);
+  const double t_cpu_profile =
+      median_seconds(runs, [&] { sss::sphere_profiles(kSkin1, 1000.0, distances); });
+  std::snprintf(line, sizeof line, "| CPU, double | – | %.3f |\n", t_cpu_profile * 1e3);
+  md << line;
+  char tmpl[] = "/tmp/sss-pocl-cache-XXXXXX";
+  const std::string empty_cache = mkdtemp(tmpl) ? tmpl : "";
+  for (const char* precision : {"double", "float"}) {
+    auto summer = opencl(precision);
+    if (!summer) continue;
+    const double t = median_seconds(
+        runs, [&] { sss::sphere_profiles(kSkin1, 1000.0, distances, {}, summer.get()); });
+    const double cold = first_call_ms(self, precision, empty_cache + "/" + precision);
+    const double warm_cache = first_call_ms(self, precision, "");
+    std::snprintf(line, sizeof line,
+                  "| OpenCL %s | %.0f (empty PoCL cache); %.0f (PoCL's cache warm) | %.3f |\n",
+                  precision, cold, warm_cache, t * 1e3);
+    md << line;
+  }
+  return md.str();
+}
+
+bool replace_section(std::string& text, const std::string& name, const std::string& body) {
+  const std::string begin = "<!-- " + name + ":begin -->", end = "<!-- " + name + ":end -->";
+  const auto b = text.find(begin), e = text.find(end);
+  if (b == std::string::npos || e == std::string::npos || e < b) return false;
+  text = text.substr(0, b + begin.size()) + "\n" + body + text.substr(e);
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string readme;
+  int runs = 21;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--readme") && i + 1 < argc) readme = argv[++i];
+    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--first-call") && i + 1 < argc) return run_first_call(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: sss-bench [--runs N] [--readme README.md]\n");
+      return 2;
+    }
+  }
+  const double peak = fma_peak_gflops();
+  std::vector<Row> rows;
+  for (double radius : {10.0, 100.0, 1000.0, 10000.0})
+    rows.push_back(run_case("sigma_s=1, sigma_a=0.01, R0=" + std::to_string(int(radius)) + " mm",
+                            {1.0, 0.01, 1.3}, radius, runs));
+  rows.push_back(run_case("sigma_s=1, sigma_a=0, R0=10000 mm", {1.0, 0.0, 1.3}, 1e4, std::max(3, runs / 4)));
+
+  std::ostringstream md;
+  md << "One core, " << runs << " runs each, medians; 1024 samples; Reinsch–Clenshaw sum on `"
+     << sss::legendre_series_isa() << "`. Measured FMA peak of one core: "
+     << static_cast<int>(std::lround(peak)) << " GFLOP/s (double).\n\n";
+  md << "| case | terms | coefficients (ms) | sum, 1024 samples (ms) | coefficients + sum (ms) | "
+        "whole profile incl. dipoles (ms) | sum GFLOP/s | % of FMA peak |\n";
+  md << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  char line[512];
+  for (const Row& r : rows) {
+    std::snprintf(line, sizeof line, "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.1f | %.0f%% |\n",
+                  r.name.c_str(), r.terms, r.coeff_ms, r.sum_ms, r.coeff_ms + r.sum_ms,
+                  r.total_ms, r.gflops, 100.0 * r.gflops / peak);
+    md << line;
+  }
+  std::string accuracy;
+  try {
+    accuracy = accuracy_table();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sss-bench: no accuracy table: %s\n", e.what());
+    if (!readme.empty()) return 1;
+  }
+  const std::string opencl_md = opencl_table(argv[0], runs);
+  std::fputs(md.str().c_str(), stdout);
+  std::fputs("\n", stdout);
+  std::fputs(accuracy.c_str(), stdout);
+  std::fputs("\n", stdout);
+  std::fputs(opencl_md.c_str(), stdout);
+  if (!readme.empty()) {
+    std::ifstream in(readme);
+    std::stringstream all;
+    all << in.rdbuf();
+    std::string text = all.str();
+    if (!replace_section(text, "core-bench", md.str()) ||
+        !replace_section(text, "core-accuracy", accuracy) ||
+        !replace_section(text, "opencl-bench", opencl_md)) {
+      std::fprintf(stderr, "sss-bench: section markers not found in %s\n", readme.c_str());
+      return 1;
+    }
+    std::ofstream(readme) << text;
+  }
+  return 0;
+}

@@ -1,0 +1,47 @@
+// The sphere series' Legendre sums on an OpenCL device (PoCL on a CPU, or a GPU), double
+// or float precision, behind core's SeriesSummer.
+#pragma once
+
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "series_summer.h"
+
+namespace sss {
+
+struct OpenClDevice {
+  int index = 0;  // position in opencl_devices(): platforms in order, then their devices
+  std::string platform, name, version, type;
+  unsigned compute_units = 0;
+  bool fp64 = false;
+};
+
+// Every device of every platform. Empty with `error` set when there is no platform.
+std::vector<OpenClDevice> opencl_devices(std::string* error = nullptr);
+
+struct OpenClOptions {
+  int device = -1;  // index into opencl_devices(); -1: $SSS_OPENCL_DEVICE, else 0
+  std::string precision = "double";  // "double" or "float"
+  std::ostream* log = nullptr;       // build options and non-empty build logs
+  // Float precision: orders whose weight in the rounding model is small are summed in
+  // float, the rest in double, so that the float part's modelled error stays below this
+  // fraction of the profile's peak (SeriesSumRequest::scale).
+  double float_error_fraction = 1e-10;
+  // Kernel shape (defaults chosen by measurement: `sss-bench --opencl-shapes`).
+  int accumulators = 8;        // independent vectors per work-item: 1, 2, 4 or 8
+  std::size_t local_size = 2;  // work-items per work-group along the samples
+};
+
+// A summer on the chosen device, or null with `why` naming what is missing (no platform,
+// no such device, no fp64 for double, a failed build). Kernels are compiled once per
+// process and device.
+std::unique_ptr<SeriesSummer> make_opencl_summer(const OpenClOptions& options,
+                                                 std::string* why);
+
+// Vector widths of the kernel: one AVX-512 register of floats or of doubles.
+constexpr int kOpenClFloatLanes = 16;
+constexpr int kOpenClDoubleLanes = 8;
+
+}  // namespace sss
