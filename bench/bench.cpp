@@ -30,6 +30,24 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Medians of two computations timed in alternation, so that both see the same machine
+// state (frequency, other load): the ratio between them is then stable.
+template <class F, class G>
+std::pair<double, double> alternating_medians(int runs, F&& f, G&& g) {
+  std::vector<double> a, b;
+  for (int i = 0; i < runs; ++i) {
+    auto start = Clock::now();
+    f();
+    a.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    start = Clock::now();
+    g();
+    b.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  return {a[a.size() / 2], b[b.size() / 2]};
+}
+
 template <class F>
 double median_seconds(int runs, F&& f) {
   std::vector<double> t;
@@ -213,44 +231,51 @@ std::string opencl_table(const char* self, int runs) {
   const auto devices = sss::opencl_devices(&why);
   if (devices.empty()) return "No OpenCL device on this machine (" + why + ").\n";
   const sss::OpenClDevice& d = devices[0];
-  const SumSetup setup = sum_setup(kSkin1, 1000.0);
+  // Throughput on a problem large enough (~20 ms) that waking PoCL's worker threads,
+  // launching and copying are small beside the sum itself.
+  const double throughput_radius = 10000.0;
+  const SumSetup setup = sum_setup(kSkin1, throughput_radius);
   char line[512];
   sss::CpuSeriesSummer cpu;
-  const double t_cpu = median_seconds(runs, [&] { cpu.sum(setup.request); });
   md << "Device 0: " << d.name << " (" << d.platform << ", " << d.compute_units
-     << " compute units). Skin1 RGB at R0 = 1000 mm, 1024 samples over the whole sphere, "
+     << " compute units). Throughput: Skin1 RGB at R0 = " << throughput_radius
+     << " mm, 1024 samples over the whole sphere, "
      << setup.series[0].c.size() << "/" << setup.series[1].c.size() << "/"
-     << setup.series[2].c.size() << " terms; " << runs << " runs each, medians. GFLOP/s count "
-     << sss::kLegendreFlopsPerTerm << " flops per term and sample; the OpenCL sum includes its "
-     "uploads and read-back.\n\n";
+     << setup.series[2].c.size() << " terms; " << 2 * runs << " runs each, medians, each OpenCL run "
+     "alternating with a CPU run so that both see the same machine. GFLOP/s count "
+     << sss::kLegendreFlopsPerTerm << " flops per term and sample; both sums include their "
+     "per-call set-up (tables, and for OpenCL the uploads and read-back).\n\n";
   md << "| series sum, 3 channels | time (ms) | GFLOP/s | cores | GFLOP/s per core | per core vs CPU core |\n"
         "|---|---:|---:|---:|---:|---:|\n";
-  const double cpu_rate = setup.flops / t_cpu * 1e-9;
-  std::snprintf(line, sizeof line, "| CPU core, double (`%s`) | %.3f | %.1f | 1 | %.1f | 100%% |\n",
-                sss::legendre_series_isa(), t_cpu * 1e3, cpu_rate, cpu_rate);
-  md << line;
   for (const char* precision : {"double", "float"}) {
     auto summer = opencl(precision);
     if (!summer) continue;
     summer->sum(setup.request);  // warm
-    const double t = median_seconds(runs, [&] { summer->sum(setup.request); });
+    const auto [t_cpu, t] = alternating_medians(
+        2 * runs, [&] { cpu.sum(setup.request); }, [&] { summer->sum(setup.request); });
+    const double cpu_rate = setup.flops / t_cpu * 1e-9;
     const double rate = setup.flops / t * 1e-9, per_core = rate / d.compute_units;
-    std::snprintf(line, sizeof line, "| OpenCL %s | %.3f | %.1f | %u | %.1f | %.0f%% |\n",
-                  summer->describe().c_str(), t * 1e3, rate, d.compute_units, per_core,
-                  100 * per_core / cpu_rate);
+    std::snprintf(line, sizeof line, "| CPU core, double (`%s`), beside the next row | %.3f | %.1f | 1 | %.1f | 100%% |\n",
+                  sss::legendre_series_isa(), t_cpu * 1e3, cpu_rate, cpu_rate);
+    md << line;
+    std::snprintf(line, sizeof line, "| OpenCL, %s | %.3f | %.1f | %u | %.1f | %.0f%% |\n",
+                  precision == std::string("double") ? "double" : "float (low orders in double)",
+                  t * 1e3, rate, d.compute_units, per_core, 100 * per_core / cpu_rate);
     md << line;
   }
 
-  md << "\nKernel shape on this device (double, same problem): independent accumulator "
+  md << "\nKernel shape on this device (double, Skin1 RGB at R0 = 1000 mm, 1024 samples, "
+        "back-to-back runs): independent accumulator "
         "vectors per work-item × work-items per work-group.\n\n| accumulators | local size | time (ms) | GFLOP/s |\n|---:|---:|---:|---:|\n";
+  const SumSetup small = sum_setup(kSkin1, 1000.0);
   for (int acc : {1, 2, 4, 8}) {
     for (std::size_t local : {1, 2, 4}) {
       auto summer = opencl("double", acc, local);
       if (!summer) continue;
-      summer->sum(setup.request);
-      const double t = median_seconds(std::max(3, runs / 3), [&] { summer->sum(setup.request); });
+      summer->sum(small.request);
+      const double t = median_seconds(std::max(3, runs / 3), [&] { summer->sum(small.request); });
       std::snprintf(line, sizeof line, "| %d | %zu | %.3f | %.1f |\n", acc, local, t * 1e3,
-                    setup.flops / t * 1e-9);
+                    small.flops / t * 1e-9);
       md << line;
     }
   }

@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <tuple>
 
 #include "legendre_sum.h"
 #include "series_job.h"
@@ -102,7 +103,7 @@ struct DeviceRuntime {
   cl_program program = nullptr;
   cl_kernel kernel = nullptr;
   std::string build_options;
-  int accumulators = 8;
+  int accumulators = 8, float_lanes = kOpenClFloatLanes;
   std::mutex mutex;  // one sum at a time per device
   // Per-order tables α_k = (k+1)/k, β_k = (2k+1)/k, grown on demand.
   std::vector<double> alpha_d, beta_d;
@@ -111,9 +112,11 @@ struct DeviceRuntime {
          beta_f_buf = nullptr;
 };
 
-// Keyed by (device index, accumulators): one build per process, device and shape.
-std::map<std::pair<int, int>, std::unique_ptr<DeviceRuntime>>& runtimes() {
-  static std::map<std::pair<int, int>, std::unique_ptr<DeviceRuntime>> map;
+// Keyed by (device index, accumulators, float lanes): one build per process, device and
+// shape.
+using RuntimeKey = std::tuple<int, int, int>;
+std::map<RuntimeKey, std::unique_ptr<DeviceRuntime>>& runtimes() {
+  static std::map<RuntimeKey, std::unique_ptr<DeviceRuntime>> map;
   return map;
 }
 std::mutex& runtimes_mutex() {
@@ -122,18 +125,20 @@ std::mutex& runtimes_mutex() {
 }
 
 std::unique_ptr<DeviceRuntime> build_runtime(const OpenClDevice& info, cl_device_id id,
-                                             int accumulators, std::ostream* log) {
+                                             int accumulators, int float_lanes,
+                                             std::ostream* log) {
   auto rt = std::make_unique<DeviceRuntime>();
   rt->info = info;
   rt->id = id;
   rt->accumulators = accumulators;
+  rt->float_lanes = float_lanes;
   cl_int err = CL_SUCCESS;
   rt->context = clCreateContext(nullptr, 1, &id, nullptr, nullptr, &err);
   check(err, "clCreateContext");
   rt->queue = clCreateCommandQueue(rt->context, id, 0, &err);
   check(err, "clCreateCommandQueue");
   rt->build_options = "-cl-std=CL1.2 -DSSS_ACCUMULATORS=" + std::to_string(accumulators) +
-                      " -DSSS_FLOAT_LANES=" + std::to_string(kOpenClFloatLanes) +
+                      " -DSSS_FLOAT_LANES=" + std::to_string(float_lanes) +
                       " -DSSS_DOUBLE_LANES=" + std::to_string(kOpenClDoubleLanes);
   if (info.fp64) rt->build_options += " -DSSS_HAVE_FP64";
   const char* source = kSphereSeriesKernelSource;
@@ -157,13 +162,15 @@ std::unique_ptr<DeviceRuntime> build_runtime(const OpenClDevice& info, cl_device
   return rt;
 }
 
-cl_mem upload(cl_context context, const void* data, std::size_t bytes) {
+// A read-only buffer over host memory. `data` must outlive the buffer's use: per-call
+// buffers wrap vectors that live until the blocking read-back (no copy on PoCL).
+cl_mem upload(cl_context context, const void* data, std::size_t bytes,
+              cl_mem_flags how = CL_MEM_USE_HOST_PTR) {
   cl_int err = CL_SUCCESS;
   // A zero-sized buffer is invalid in OpenCL: keep one element.
   static const double zero = 0;
-  cl_mem m = clCreateBuffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-                            bytes ? bytes : sizeof zero, bytes ? const_cast<void*>(data)
-                                                               : const_cast<double*>(&zero),
+  cl_mem m = clCreateBuffer(context, CL_MEM_READ_ONLY | how, bytes ? bytes : sizeof zero,
+                            bytes ? const_cast<void*>(data) : const_cast<double*>(&zero),
                             &err);
   check(err, "clCreateBuffer");
   return m;
@@ -222,7 +229,7 @@ class OpenClSummer : public SeriesSummer {
         precision_(std::move(precision)),
         float_fraction_(float_fraction),
         local_size_(local_size),
-        group_(static_cast<std::size_t>(rt.accumulators) * kOpenClFloatLanes) {}
+        group_(static_cast<std::size_t>(rt.accumulators) * rt.float_lanes) {}
 
   std::string describe() const override {
     std::string s = "opencl device " + std::to_string(rt_.info.index) + ": " + rt_.info.name +
@@ -251,6 +258,10 @@ class OpenClSummer : public SeriesSummer {
     std::vector<sss_series_job> jobs;
     std::vector<double> gamma_d, c0;
     std::vector<float> gamma_f;
+    std::size_t all_terms = 0;
+    for (const SeriesCoefficients* c : request.channels) all_terms += 2 * c->c.size();
+    gamma_d.reserve(all_terms);
+    gamma_f.reserve(all_terms);
     SeriesSumResult result;
     std::size_t out_size = 0;
     for (std::size_t ch = 0; ch < channels; ++ch) {
@@ -396,7 +407,11 @@ std::unique_ptr<SeriesSummer> make_opencl_summer(const OpenClOptions& options,
   try {
     std::lock_guard<std::mutex> lock(runtimes_mutex());
     auto& map = runtimes();
-    const std::pair<int, int> key{index, options.accumulators};
+    // Double needs no float vectors: with float's width equal to double's, a work-item is
+    // one pass of double vectors, half the samples, twice the work-items to balance.
+    const bool pure_double = options.precision == "double";
+    const int float_lanes = pure_double ? kOpenClDoubleLanes : kOpenClFloatLanes;
+    const RuntimeKey key{index, options.accumulators, float_lanes};
     auto it = map.find(key);
     if (it == map.end()) {
       const Enumerated e = enumerate();
@@ -405,7 +420,7 @@ std::unique_ptr<SeriesSummer> make_opencl_summer(const OpenClOptions& options,
         return fail("no OpenCL device " + std::to_string(index) + " (there are " +
                     std::to_string(e.devices.size()) + "; see `sss-explorer devices`)");
       it = map.emplace(key, build_runtime(e.devices[index], e.ids[index], options.accumulators,
-                                          options.log))
+                                          float_lanes, options.log))
                .first;
     }
     DeviceRuntime& rt = *it->second;
