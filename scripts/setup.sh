@@ -11,6 +11,8 @@ packages=(
   catch2                                 # Catch2 v2 tests
   ocl-icd-opencl-dev opencl-headers      # OpenCL loader and headers (kernels/)
   pocl-opencl-icd clinfo                 # PoCL: OpenCL on the CPU, so the kernels run anywhere
+  libosmesa6-dev libgl-dev               # OSMesa (headless OpenGL 3.3 core) and GL headers
+  libstb-dev                             # PNG writing and reading
 )
 
 missing=()

@@ -12,9 +12,14 @@ add_executable(sss-tests
   core/test_sphere_reference.cpp
   core/test_kelvin_closed_form.cpp
   viewer/test_profile_command.cpp
+  viewer/test_render.cpp
 )
 target_include_directories(sss-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sss-tests PRIVATE sss_core sss_cli sss_test_support Catch2::Catch2 Boost::boost)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-output)
+target_compile_definitions(sss-tests PRIVATE
+  SSS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SSS_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+target_link_libraries(sss-tests PRIVATE sss_core sss_cli sss_viewer sss_test_support Catch2::Catch2 Boost::boost)
 catch_discover_tests(sss-tests)
 
 # The real binary, end to end: exit codes, stderr, nothing on stdout for bad input.

@@ -1,11 +1,27 @@
-# The application: command line now; window, GL and headless rendering join it later.
+# The application: command line, GL renderers, the headless OSMesa path.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+add_library(sss_viewer STATIC
+  sphere_table.cpp
+  png_file.cpp
+  gl/gl_api.cpp
+  gl/sphere_renderer.cpp
+  headless/osmesa_context.cpp
+  headless/headless_render.cpp
+)
+target_include_directories(sss_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sss_viewer PUBLIC sss_core PkgConfig::OSMESA PkgConfig::STB)
+
 add_library(sss_cli STATIC
   cli/arguments.cpp
   cli/main_command.cpp
   cli/profile_command.cpp
+  cli/render_command.cpp
 )
 target_include_directories(sss_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sss_cli PUBLIC sss_core sss_kernels)
+target_link_libraries(sss_cli PUBLIC sss_core sss_kernels sss_viewer)
 
 add_executable(sss-explorer main.cpp)
 target_link_libraries(sss-explorer PRIVATE sss_cli)

@@ -9,6 +9,7 @@ const char* const kMainHelp = R"(NAME
 
 SYNOPSIS
     sss-explorer profile [options]     exact sphere solution beside the dipole, as CSV
+    sss-explorer render [options]      the split shaded sphere to a PNG, headless (OSMesa)
     sss-explorer devices               the OpenCL devices, with their indices
     sss-explorer help [COMMAND]        this text, or a command's options
 
@@ -49,19 +50,22 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (command == "profile") return run_profile(rest, out, err);
   if (command == "devices") return run_devices(rest, out, err);
+  if (command == "render") return run_render(rest, out, err);
   if (command == "help" || command == "--help" || command == "-h") {
     if (rest.empty()) {
       out << kMainHelp;
     } else if (rest[0] == "profile") {
       out << kProfileHelp;
+    } else if (rest[0] == "render") {
+      out << kRenderHelp;
     } else {
-      err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: profile)\n";
+      err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: profile, render)\n";
       return 2;
     }
     return 0;
   }
   err << "sss-explorer: unknown command '" << command
-      << "' (commands: profile, devices, help)\n";
+      << "' (commands: profile, render, devices, help)\n";
   return 2;
 }
 

@@ -1,0 +1,156 @@
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "arguments.h"
+#include "commands.h"
+#include "headless/headless_render.h"
+#include "materials.h"
+#include "opencl_series.h"
+#include "parameter_error.h"
+#include "png_file.h"
+#include "series_summer.h"
+#include "sphere_table.h"
+
+namespace sss::cli {
+
+const char* const kRenderHelp = R"(NAME
+    sss-explorer render - the split shaded sphere (paper Fig. 1) to a PNG, headless
+
+SYNOPSIS
+    sss-explorer render (--material NAME | --sigma-s S[,S,S] --sigma-a A[,A,A])
+                        --radius R [--eta E] --width W --height H --out FILE.png
+                        [--exposure EV] [--backend cpu|opencl] [--precision double|float]
+                        [--device N]
+
+DESCRIPTION
+    A pencil beam enters the sphere at the image centre along the view direction
+    (orthographic view). The left half shows the exact diffusion solution, the right half
+    the paper's dipole on the sphere, both as Jensen's R_d = albedo x R per channel, with
+    Drago et al. 2003 adaptive logarithmic tone mapping (bias 0.85) normalised to the
+    brighter entry-point luminance. Rendered through OSMesa (no display needed) with the
+    same renderer as the window. The profile is computed only where the image needs it:
+    a table over theta with two samples per pixel of sphere radius, dense near the entry.
+    Exact samples below their error bound (far from the entry) are drawn black.
+
+OPTIONS
+    --material NAME    a Jensen et al. 2001 material (RGB coefficients), case-insensitive
+    --sigma-s LIST     reduced scattering, mm^-1, one value (grey) or r,g,b, in [0.01, 100]
+    --sigma-a LIST     absorption, mm^-1, one value or r,g,b, in [0, 10]
+    --eta E            relative refractive index, in [1, 2] (default: the material's, 1.3)
+    --radius R         sphere radius, mm, in [1.01 z0, 1e4] for every channel
+    --width W, --height H   image size in pixels, in [16, 8192]
+    --out FILE         PNG to write
+    --exposure EV      stops added before tone mapping, in [-20, 20]; default 0
+    --backend, --precision, --device   as for `profile`
+
+EXIT STATUS
+    0 on success (the path written is printed on stderr); 2 on invalid input; 1 when no
+    OpenGL context can be made or the file cannot be written.
+)";
+
+namespace {
+
+std::vector<double> channel_values(const Arguments& a, const std::string& name) {
+  std::vector<double> v = a.number_list(name);
+  if (v.size() == 1) v.assign(3, v[0]);
+  if (v.size() != 3) throw UsageError("--" + name + " takes one value or three (r,g,b)");
+  return v;
+}
+
+}  // namespace
+
+int run_render(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  (void)out;
+  try {
+    const Arguments a(args,
+                      {"material", "sigma-s", "sigma-a", "eta", "radius", "width", "height",
+                       "out", "exposure", "backend", "precision", "device"},
+                      {"help"});
+    if (a.has("help")) {
+      out << kRenderHelp;
+      return 0;
+    }
+    std::vector<Medium> rgb(3);
+    std::string what;
+    if (const auto name = a.text("material")) {
+      const Material* m = find_material(*name);
+      if (!m)
+        throw UsageError("--material: unknown material '" + *name + "' (known: " +
+                         material_names() + ")");
+      for (int c = 0; c < 3; ++c) rgb[c] = m->channel(c);
+      what = m->name;
+      if (a.has("sigma-s") || a.has("sigma-a"))
+        throw UsageError("give --material or --sigma-s/--sigma-a, not both");
+    } else {
+      if (!a.has("sigma-s") || !a.has("sigma-a"))
+        throw UsageError("give --material, or both --sigma-s and --sigma-a");
+      const auto s = channel_values(a, "sigma-s"), ab = channel_values(a, "sigma-a");
+      for (int c = 0; c < 3; ++c) rgb[c] = {s[c], ab[c], 1.3};
+      what = "custom medium";
+    }
+    if (const auto eta = a.number("eta"))
+      for (Medium& m : rgb) m.eta = *eta;
+    const auto radius = a.number("radius");
+    if (!radius) throw UsageError("missing --radius");
+    const auto width = a.integer("width"), height = a.integer("height");
+    if (!width || !height) throw UsageError("missing --width or --height");
+    if (*width < 16 || *width > 8192)
+      throw ParameterError("width", double(*width), "[16, 8192] pixels", "");
+    if (*height < 16 || *height > 8192)
+      throw ParameterError("height", double(*height), "[16, 8192] pixels", "");
+    const auto path = a.text("out");
+    if (!path || path->empty()) throw UsageError("missing --out FILE.png");
+    const double exposure = a.number("exposure").value_or(0.0);
+    require_in_range("exposure", exposure, -20, 20, "stops");
+    for (const Medium& m : rgb) {
+      validate(m);
+      validate_radius(m, *radius);
+    }
+    if (std::isinf(*radius)) throw UsageError("--radius: a rendered sphere needs a finite radius");
+
+    std::unique_ptr<SeriesSummer> summer;
+    const std::string backend = a.text("backend").value_or("cpu");
+    const std::string precision = a.text("precision").value_or("double");
+    if (backend != "cpu" && backend != "opencl")
+      throw UsageError("--backend: '" + backend + "' is not one of cpu, opencl");
+    if (backend == "opencl") {
+      OpenClOptions o;
+      o.precision = precision;
+      o.device = static_cast<int>(a.integer("device").value_or(-1));
+      o.log = &err;
+      std::string why;
+      summer = make_opencl_summer(o, &why);
+      if (!summer)
+        err << "sss-explorer render: OpenCL unavailable: " << why
+            << "; falling back to the CPU path (double)\n";
+    }
+    const double radius_px = 0.46 * static_cast<double>(std::min(*width, *height));
+    const SphereTable table =
+        make_sphere_table(rgb, *radius, table_samples_for(radius_px), {}, summer.get());
+    const Image image = render_sphere_headless(table, static_cast<int>(*width),
+                                               static_cast<int>(*height),
+                                               static_cast<float>(exposure));
+    if (!write_png(*path, image.width, image.height, image.rgba)) {
+      err << "sss-explorer render: cannot write " << *path << "\n";
+      return 1;
+    }
+    err << "sss-explorer render: wrote " << *path << " (" << image.width << "x" << image.height
+        << ", " << what << ", R0 = " << format_number(*radius) << " mm; left exact, right "
+        << "dipole; " << table.samples << " table samples, " << table.terms
+        << " series terms, " << table.below_error << " exact samples below their error bound;"
+        << " GL: " << image.renderer << ")\n";
+    return 0;
+  } catch (const UsageError& e) {
+    err << "sss-explorer render: " << e.what() << "\n";
+  } catch (const ParameterError& e) {
+    err << "sss-explorer render: " << e.what() << " (--" << e.parameter() << ")\n";
+  } catch (const std::exception& e) {
+    err << "sss-explorer render: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}
+
+}  // namespace sss::cli
