@@ -23,6 +23,9 @@ find_package(Boost 1.74 REQUIRED)  # Boost.Math is header-only: used by tests an
 
 add_subdirectory(core)
 add_subdirectory(kernels)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
+add_subdirectory(ui)
 add_subdirectory(viewer)
 add_subdirectory(tests/support)
 add_subdirectory(bench)

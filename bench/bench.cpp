@@ -301,6 +301,7 @@ std::string opencl_table(const char* self, int runs) {
                   precision, cold, warm_cache, t * 1e3);
     md << line;
   }
+  if (!empty_cache.empty()) std::system(("rm -rf '" + empty_cache + "'").c_str());
   return md.str();
 }
 

@@ -18,7 +18,7 @@ foreach(line IN LISTS includes)
   file(READ "${found}" header)
   string(REPLACE "${line}" "/* ---- ${name} ---- */\n${header}" text "${text}")
 endforeach()
-file(WRITE "${OUTPUT}.tmp" "// Generated from ${SOURCE}; do not edit.\n"
+# Written every time this runs (only when an input changed), so its timestamp is fresh.
+file(WRITE "${OUTPUT}" "// Generated from ${SOURCE}; do not edit.\n"
   "extern const char* const ${VARIABLE};\n"
   "const char* const ${VARIABLE} = R\"sss_kernel(${text})sss_kernel\";\n")
-file(COPY_FILE "${OUTPUT}.tmp" "${OUTPUT}" ONLY_IF_DIFFERENT)

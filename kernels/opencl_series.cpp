@@ -2,6 +2,7 @@
 
 #include <CL/cl.h>
 
+#include <cerrno>
 #include <cfloat>
 #include <cstddef>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 
 #include "legendre_sum.h"
 #include "series_job.h"
@@ -110,6 +112,15 @@ struct DeviceRuntime {
   std::vector<float> alpha_f, beta_f;
   cl_mem alpha_d_buf = nullptr, beta_d_buf = nullptr, alpha_f_buf = nullptr,
          beta_f_buf = nullptr;
+
+  ~DeviceRuntime() {
+    for (cl_mem m : {alpha_d_buf, beta_d_buf, alpha_f_buf, beta_f_buf})
+      if (m) clReleaseMemObject(m);
+    if (kernel) clReleaseKernel(kernel);
+    if (program) clReleaseProgram(program);
+    if (queue) clReleaseCommandQueue(queue);
+    if (context) clReleaseContext(context);
+  }
 };
 
 // Keyed by (device index, accumulators, float lanes): one build per process, device and
@@ -119,6 +130,12 @@ std::map<RuntimeKey, std::unique_ptr<DeviceRuntime>>& runtimes() {
   static std::map<RuntimeKey, std::unique_ptr<DeviceRuntime>> map;
   return map;
 }
+// Builds that failed, so that they are not retried (and leaked) on every call.
+std::map<RuntimeKey, std::string>& failed_builds() {
+  static std::map<RuntimeKey, std::string> map;
+  return map;
+}
+
 std::mutex& runtimes_mutex() {
   static std::mutex m;
   return m;
@@ -197,12 +214,17 @@ void ensure_tables(DeviceRuntime& rt, std::size_t terms) {
     rt.alpha_f[k] = static_cast<float>(rt.alpha_d[k]);
     rt.beta_f[k] = static_cast<float>(rt.beta_d[k]);
   }
+  // New buffers first: if one fails, the runtime keeps no handle to a released buffer.
+  Buffer a_d{upload(rt.context, rt.alpha_d.data(), size * sizeof(double))};
+  Buffer b_d{upload(rt.context, rt.beta_d.data(), size * sizeof(double))};
+  Buffer a_f{upload(rt.context, rt.alpha_f.data(), size * sizeof(float))};
+  Buffer b_f{upload(rt.context, rt.beta_f.data(), size * sizeof(float))};
   for (cl_mem m : {rt.alpha_d_buf, rt.beta_d_buf, rt.alpha_f_buf, rt.beta_f_buf})
     if (m) clReleaseMemObject(m);
-  rt.alpha_d_buf = upload(rt.context, rt.alpha_d.data(), size * sizeof(double));
-  rt.beta_d_buf = upload(rt.context, rt.beta_d.data(), size * sizeof(double));
-  rt.alpha_f_buf = upload(rt.context, rt.alpha_f.data(), size * sizeof(float));
-  rt.beta_f_buf = upload(rt.context, rt.beta_f.data(), size * sizeof(float));
+  rt.alpha_d_buf = std::exchange(a_d.m, nullptr);
+  rt.beta_d_buf = std::exchange(b_d.m, nullptr);
+  rt.alpha_f_buf = std::exchange(a_f.m, nullptr);
+  rt.beta_f_buf = std::exchange(b_f.m, nullptr);
 }
 
 
@@ -224,24 +246,42 @@ std::size_t float_split(const std::vector<double>& c, double budget) {
 class OpenClSummer : public SeriesSummer {
  public:
   OpenClSummer(DeviceRuntime& rt, std::string precision, double float_fraction,
-               std::size_t local_size)
-      : rt_(rt),
+               std::size_t local_size, std::ostream* log)
+      : log_(log),
+        rt_(rt),
         precision_(std::move(precision)),
         float_fraction_(float_fraction),
         local_size_(local_size),
         group_(static_cast<std::size_t>(rt.accumulators) * rt.float_lanes) {}
 
   std::string describe() const override {
+    if (!fell_back_.empty())
+      return CpuSeriesSummer().describe() + " after OpenCL failed: " + fell_back_;
     std::string s = "opencl device " + std::to_string(rt_.info.index) + ": " + rt_.info.name +
                     " (" + rt_.info.platform + "), ";
-    if (!rt_.info.fp64) return s + "float";
+    if (!rt_.info.fp64) return s + "float (no fp64: plain float throughout)";
     return s + (precision_ == "double" ? "double" : "float, low orders in double");
   }
   std::string backend() const override { return "opencl"; }
   std::string precision() const override { return precision_; }
 
+  // A failure on the device (memory, launch, read-back) falls back to the CPU for this
+  // call, with a message on the log; describe() then says so.
   SeriesSumResult sum(const SeriesSumRequest& request) override {
     std::lock_guard<std::mutex> lock(rt_.mutex);
+    fell_back_.clear();
+    try {
+      return sum_on_device(request);
+    } catch (const std::exception& e) {
+      clFinish(rt_.queue);  // nothing may still read the host vectors now unwound
+      fell_back_ = e.what();
+      if (log_) *log_ << "opencl: " << e.what() << "; summing on the CPU instead\n";
+      return CpuSeriesSummer().sum(request);
+    }
+  }
+
+ private:
+  SeriesSumResult sum_on_device(const SeriesSumRequest& request) {
     const bool fp64 = rt_.info.fp64;
     const std::size_t channels = request.channels.size();
     std::size_t max_terms = 1;
@@ -367,6 +407,8 @@ class OpenClSummer : public SeriesSummer {
  private:
   std::size_t padded(std::size_t n) const { return (n + group_ - 1) / group_ * group_; }
 
+  std::ostream* log_;
+  std::string fell_back_;
   DeviceRuntime& rt_;
   std::string precision_;
   double float_fraction_;
@@ -395,8 +437,11 @@ std::unique_ptr<SeriesSummer> make_opencl_summer(const OpenClOptions& options,
     index = 0;
     if (env && *env) {
       char* end = nullptr;
+      errno = 0;
       const long v = std::strtol(env, &end, 10);
-      if (*end != '\0' || v < 0) return fail(std::string("SSS_OPENCL_DEVICE='") + env + "' is not a device index");
+      if (*end != '\0' || v < 0 || v > 1000 || errno == ERANGE)
+        return fail(std::string("SSS_OPENCL_DEVICE='") + env +
+                    "' is not a device index in [0, 1000]");
       index = static_cast<int>(v);
     }
   }
@@ -412,6 +457,8 @@ std::unique_ptr<SeriesSummer> make_opencl_summer(const OpenClOptions& options,
     const bool pure_double = options.precision == "double";
     const int float_lanes = pure_double ? kOpenClDoubleLanes : kOpenClFloatLanes;
     const RuntimeKey key{index, options.accumulators, float_lanes};
+    if (const auto failed = failed_builds().find(key); failed != failed_builds().end())
+      return fail(failed->second);
     auto it = map.find(key);
     if (it == map.end()) {
       const Enumerated e = enumerate();
@@ -419,16 +466,24 @@ std::unique_ptr<SeriesSummer> make_opencl_summer(const OpenClOptions& options,
       if (index >= static_cast<int>(e.devices.size()))
         return fail("no OpenCL device " + std::to_string(index) + " (there are " +
                     std::to_string(e.devices.size()) + "; see `sss-explorer devices`)");
-      it = map.emplace(key, build_runtime(e.devices[index], e.ids[index], options.accumulators,
-                                          float_lanes, options.log))
-               .first;
+      if (options.precision == "double" && !e.devices[index].fp64)
+        return fail("device " + std::to_string(index) + " (" + e.devices[index].name +
+                    ") has no fp64 (cl_khr_fp64) for double precision");
+      try {
+        it = map.emplace(key, build_runtime(e.devices[index], e.ids[index], options.accumulators,
+                                            float_lanes, options.log))
+                 .first;
+      } catch (const std::exception& build_error) {
+        failed_builds()[key] = build_error.what();
+        throw;
+      }
     }
     DeviceRuntime& rt = *it->second;
     if (options.precision == "double" && !rt.info.fp64)
       return fail("device " + std::to_string(index) + " (" + rt.info.name +
                   ") has no fp64 (cl_khr_fp64) for double precision");
     return std::make_unique<OpenClSummer>(rt, options.precision, options.float_error_fraction,
-                                          options.local_size);
+                                          options.local_size, options.log);
   } catch (const std::exception& e) {
     return fail(e.what());
   }

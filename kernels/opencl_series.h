@@ -29,7 +29,7 @@ struct OpenClOptions {
   // float, the rest in double, so that the float part's modelled error stays below this
   // fraction of the profile's peak (SeriesSumRequest::scale).
   double float_error_fraction = 1e-10;
-  // Kernel shape (defaults chosen by measurement: `sss-bench --opencl-shapes`).
+  // Kernel shape (defaults chosen by measurement: README, `sss-bench`'s shape table).
   int accumulators = 8;        // independent vectors per work-item: 1, 2, 4 or 8
   std::size_t local_size = 2;  // work-items per work-group along the samples
 };

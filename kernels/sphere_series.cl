@@ -25,7 +25,7 @@
 #define SSS_FLOAT_LOOP(job, uf, F, w)                                            \
   do {                                                                          \
     __global const float* gf = gamma_f + (job).gamma_offset;                    \
-    for (uint k = (job).terms - 1; k >= (job).split && k >= 1; --k) {          \
+    for (uint k = (job).terms - 1; k >= (job).split && k >= 1 && k < (job).terms; --k) { \
       const floatv a = alpha_f[k], b = beta_f[k], g = gf[k];                    \
       _Pragma("unroll") for (int v = 0; v < SSS_ACCUMULATORS; ++v)              \
           SSS_REINSCH_STEP(F[v], w[v], uf[v], a, b, g);                         \

@@ -13,6 +13,7 @@ packages=(
   pocl-opencl-icd clinfo                 # PoCL: OpenCL on the CPU, so the kernels run anywhere
   libosmesa6-dev libgl-dev               # OSMesa (headless OpenGL 3.3 core) and GL headers
   libstb-dev                             # PNG writing and reading
+  libglfw3-dev libimgui-dev              # the window and its UI (Dear ImGui 1.86)
 )
 
 missing=()

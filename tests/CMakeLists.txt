@@ -13,6 +13,7 @@ add_executable(sss-tests
   core/test_kelvin_closed_form.cpp
   viewer/test_profile_command.cpp
   viewer/test_render.cpp
+  viewer/test_explorer_ui.cpp
 )
 target_include_directories(sss-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-output)

@@ -1,18 +1,25 @@
 # The application: command line, GL renderers, the headless OSMesa path.
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(glfw3 3.3 REQUIRED)
 
 add_library(sss_viewer STATIC
   sphere_table.cpp
   png_file.cpp
   gl/gl_api.cpp
+  gl/shader.cpp
   gl/sphere_renderer.cpp
+  gl/imgui_renderer.cpp
   headless/osmesa_context.cpp
   headless/headless_render.cpp
+  app/explorer_compute.cpp
+  app/explorer_app.cpp
+  app/headless_screenshot.cpp
+  app/window_main.cpp
 )
 target_include_directories(sss_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sss_viewer PUBLIC sss_core PkgConfig::OSMESA PkgConfig::STB)
+target_link_libraries(sss_viewer PUBLIC sss_core sss_kernels sss_ui PkgConfig::OSMESA PkgConfig::STB
+                                         PkgConfig::IMGUI glfw Threads::Threads)
 
 add_library(sss_cli STATIC
   cli/arguments.cpp

@@ -118,3 +118,42 @@ TEST_CASE("a malformed SSS_OPENCL_DEVICE is refused by name", "[opencl]") {
   CHECK_THAT(why, Catch::Contains("SSS_OPENCL_DEVICE='first'"));
   unsetenv("SSS_OPENCL_DEVICE");
 }
+
+TEST_CASE("lopsided, near-only and far-only sample sets", "[opencl]") {
+  auto device = summer("double");
+  const Medium m{1.0, 0.01, 1.3};
+  const double radius = 30.0, end = M_PI * radius;
+  std::vector<std::vector<double>> sets(3);
+  for (int i = 0; i < 1000; ++i) sets[0].push_back(0.45 * end * i / 999);  // near only
+  for (int i = 0; i < 5; ++i) sets[1].push_back(end * (0.6 + 0.08 * i));    // far only
+  sets[2] = sets[0];                                                        // 1000 near, 3 far
+  for (double f : {0.7, 0.9, 1.0}) sets[2].push_back(f * end);
+  for (const auto& s : sets) {
+    const Profile p = sphere_profiles({m}, radius, s, {}, device.get())[0];
+    const Profile cpu = sphere_profile(m, radius, s);
+    INFO(s.size() << " samples");
+    // The kernel runs the CPU's steps in the CPU's order: PoCL gives the same bits.
+    for (std::size_t i = 0; i < s.size(); ++i) CHECK(p.exact[i] == cpu.exact[i]);
+  }
+}
+
+TEST_CASE("OpenCL float stays honest and within 1e-5 at R0/z0 up to 1e6", "[opencl]") {
+  // Here most orders go to float: the split is what keeps the error small.
+  auto device = summer("float");
+  struct Case { Medium medium; double radius; };
+  for (const Case& c : {Case{{100.0, 0.0, 1.0}, 1e4}, Case{{1.0, 1e-4, 1.3}, 1e4},
+                        Case{{10.0, 0.01, 2.0}, 5e3}}) {
+    std::vector<double> s = {0.0};
+    const double z0 = 1 / (c.medium.sigma_s_per_mm + c.medium.sigma_a_per_mm);
+    for (double f : {0.3, 1.0, 3.0, 10.0, 30.0, 1e3, 1e5}) s.push_back(std::min(f * z0, M_PI * c.radius));
+    const Profile p = sphere_profiles({c.medium}, c.radius, s, {}, device.get())[0];
+    const Profile cpu = sphere_profile(c.medium, c.radius, s);
+    INFO(to_string(c.medium) << ", R0 = " << c.radius << " on " << p.summed_on);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const double diff = std::abs(p.exact[i] - cpu.exact[i]);
+      CHECK(diff <= p.exact_error[i] + cpu.exact_error[i]);
+      if (cpu.exact[i] > kFloatSignificantFractionOfPeak * cpu.peak)
+        CHECK(diff / cpu.exact[i] <= kFloatRelative);
+    }
+  }
+}

@@ -18,5 +18,12 @@ grep -q 'sigma_a = -2 mm^-1 is outside the valid range \[0, 10 mm^-1\]' <<<"$err
   fail "message was: $err"
 
 "$bin" profile --help | grep -q -- '--max-distance' || fail "--help lacks --max-distance"
+
+# No OpenCL platform at all: the CPU path runs, and stderr says why.
+out=$(OCL_ICD_VENDORS=/nonexistent "$bin" profile --sigma-s 1 --sigma-a 0.01 --radius 10 \
+      --distances 0,1 --backend opencl 2>/tmp/sss_err.$$) || fail "fallback exited $?"
+err=$(cat /tmp/sss_err.$$); rm -f /tmp/sss_err.$$
+grep -q 'no OpenCL platform.*falling back to the CPU path' <<<"$err" || fail "fallback said: $err"
+grep -q '^distance_mm,exact,dipole' <<<"$out" || fail "fallback printed no CSV"
 "$bin" frobnicate >/dev/null 2>&1 && fail "unknown command accepted"
-echo "profile binary: 4 passed, 0 failed"
+echo "profile binary: 5 passed, 0 failed"

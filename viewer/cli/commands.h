@@ -12,11 +12,13 @@ namespace sss::cli {
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 int run_profile(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_render(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_devices(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 extern const char* const kProfileHelp;
 extern const char* const kMainHelp;
 extern const char* const kRenderHelp;
+extern const char* const kScreenshotHelp;
 
 }  // namespace sss::cli

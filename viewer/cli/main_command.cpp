@@ -1,6 +1,9 @@
 #include "commands.h"
 
+#include "app/window_main.h"
 #include "opencl_series.h"
+
+#include <cstdlib>
 
 namespace sss::cli {
 
@@ -9,7 +12,10 @@ const char* const kMainHelp = R"(NAME
 
 SYNOPSIS
     sss-explorer profile [options]     exact sphere solution beside the dipole, as CSV
+    sss-explorer                       the explorer window; with no display, a headless
+                                       screenshot of it (the path is printed)
     sss-explorer render [options]      the split shaded sphere to a PNG, headless (OSMesa)
+    sss-explorer screenshot [options]  the whole explorer window to a PNG, headless
     sss-explorer devices               the OpenCL devices, with their indices
     sss-explorer help [COMMAND]        this text, or a command's options
 
@@ -41,16 +47,29 @@ int run_devices(const std::vector<std::string>& args, std::ostream& out, std::os
   return 0;
 }
 
-int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  if (args.empty()) {
-    err << kMainHelp;
-    return 2;
+// No command: the window, or where there is no display, a headless screenshot.
+int run_main_job(std::ostream& out, std::ostream& err) {
+  const char* display = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  if ((display && *display) || (wayland && *wayland)) {
+    const int status = run_window(err);
+    if (status != 3) return status;
   }
+  const std::string path = "sss-explorer-screenshot.png";
+  err << "sss-explorer: no display; rendering the explorer headless instead\n";
+  return run_screenshot({"--material", "Skin1", "--radius", "10", "--width", "1400",
+                         "--height", "880", "--out", path},
+                        out, err);
+}
+
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.empty()) return run_main_job(out, err);
   const std::string& command = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (command == "profile") return run_profile(rest, out, err);
   if (command == "devices") return run_devices(rest, out, err);
   if (command == "render") return run_render(rest, out, err);
+  if (command == "screenshot") return run_screenshot(rest, out, err);
   if (command == "help" || command == "--help" || command == "-h") {
     if (rest.empty()) {
       out << kMainHelp;
@@ -58,6 +77,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       out << kProfileHelp;
     } else if (rest[0] == "render") {
       out << kRenderHelp;
+    } else if (rest[0] == "screenshot") {
+      out << kScreenshotHelp;
     } else {
       err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: profile, render)\n";
       return 2;
@@ -65,7 +86,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     return 0;
   }
   err << "sss-explorer: unknown command '" << command
-      << "' (commands: profile, render, devices, help)\n";
+      << "' (commands: profile, render, screenshot, devices, help)\n";
   return 2;
 }
 

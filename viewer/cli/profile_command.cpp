@@ -138,6 +138,8 @@ ResolvedProfile resolve(const Arguments& a) {
     throw UsageError("--precision: '" + r.precision + "' is not one of double, float");
   if (r.backend == "cpu" && r.precision != "double")
     throw UsageError("--precision float needs --backend opencl (the CPU path is double)");
+  if (r.backend == "cpu" && a.has("device"))
+    throw UsageError("--device needs --backend opencl");
   if (const auto d = a.integer("device")) {
     if (*d < 0 || *d > 1000) throw ParameterError("device", double(*d), "[0, 1000]", "");
     r.device = static_cast<int>(*d);

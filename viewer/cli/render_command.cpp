@@ -1,10 +1,12 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "arguments.h"
 #include "commands.h"
+#include "app/headless_screenshot.h"
 #include "headless/headless_render.h"
 #include "materials.h"
 #include "opencl_series.h"
@@ -14,6 +16,22 @@
 #include "sphere_table.h"
 
 namespace sss::cli {
+
+const char* const kScreenshotHelp = R"(NAME
+    sss-explorer screenshot - the whole explorer window (panels, curves, sphere) to a PNG,
+    headless
+
+SYNOPSIS
+    sss-explorer screenshot (--material NAME | --sigma-s S[,S,S] --sigma-a A[,A,A])
+                            --radius R [--eta E] --width W --height H --out FILE.png
+                            [--exposure EV] [--backend cpu|opencl]
+                            [--precision double|float] [--device N]
+
+DESCRIPTION
+    Runs the explorer's own panels and renderers offscreen through OSMesa for a few
+    frames, computing synchronously, and writes the window as it would appear. Options
+    as for `render`.
+)";
 
 const char* const kRenderHelp = R"(NAME
     sss-explorer render - the split shaded sphere (paper Fig. 1) to a PNG, headless
@@ -61,64 +79,132 @@ std::vector<double> channel_values(const Arguments& a, const std::string& name) 
 
 }  // namespace
 
-int run_render(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  (void)out;
+namespace {
+
+// The options render and screenshot share, resolved.
+struct Scene {
+  std::vector<Medium> rgb = std::vector<Medium>(3);
+  int material = -1;
+  std::string what;
+  double radius = 0, exposure = 0;
+  long long width = 0, height = 0;
+  std::string path, backend = "cpu", precision = "double";
+  int device = -1;
+};
+
+Scene resolve_scene(const Arguments& a) {
+  Scene sc;
+  if (const auto name = a.text("material")) {
+    const Material* m = find_material(*name);
+    if (!m)
+      throw UsageError("--material: unknown material '" + *name + "' (known: " +
+                       material_names() + ")");
+    for (int c = 0; c < 3; ++c) sc.rgb[c] = m->channel(c);
+    sc.material = static_cast<int>(m - jensen_materials().data());
+    sc.what = m->name;
+    if (a.has("sigma-s") || a.has("sigma-a"))
+      throw UsageError("give --material or --sigma-s/--sigma-a, not both");
+  } else {
+    if (!a.has("sigma-s") || !a.has("sigma-a"))
+      throw UsageError("give --material, or both --sigma-s and --sigma-a");
+    const auto s = channel_values(a, "sigma-s"), ab = channel_values(a, "sigma-a");
+    for (int c = 0; c < 3; ++c) sc.rgb[c] = {s[c], ab[c], 1.3};
+    sc.what = "custom medium";
+  }
+  if (const auto eta = a.number("eta"))
+    for (Medium& m : sc.rgb) m.eta = *eta;
+  const auto radius = a.number("radius");
+  if (!radius) throw UsageError("missing --radius");
+  sc.radius = *radius;
+  const auto width = a.integer("width"), height = a.integer("height");
+  if (!width || !height) throw UsageError("missing --width or --height");
+  if (*width < 16 || *width > 8192)
+    throw ParameterError("width", double(*width), "[16, 8192] pixels", "");
+  if (*height < 16 || *height > 8192)
+    throw ParameterError("height", double(*height), "[16, 8192] pixels", "");
+  sc.width = *width;
+  sc.height = *height;
+  const auto path = a.text("out");
+  if (!path || path->empty()) throw UsageError("missing --out FILE.png");
+  sc.path = *path;
+  sc.exposure = a.number("exposure").value_or(0.0);
+  require_in_range("exposure", sc.exposure, -20, 20, "stops");
+  for (const Medium& m : sc.rgb) {
+    validate(m);
+    validate_radius(m, sc.radius);
+  }
+  if (std::isinf(sc.radius)) throw UsageError("--radius: a rendered sphere needs a finite radius");
+  sc.backend = a.text("backend").value_or("cpu");
+  sc.precision = a.text("precision").value_or("double");
+  if (sc.backend != "cpu" && sc.backend != "opencl")
+    throw UsageError("--backend: '" + sc.backend + "' is not one of cpu, opencl");
+  if (sc.precision != "double" && sc.precision != "float")
+    throw UsageError("--precision: '" + sc.precision + "' is not one of double, float");
+  sc.device = static_cast<int>(a.integer("device").value_or(-1));
+  return sc;
+}
+
+const std::vector<std::string> kSceneOptions = {"material", "sigma-s", "sigma-a", "eta",
+                                                "radius",   "width",   "height",  "out",
+                                                "exposure", "backend", "precision", "device"};
+
+}  // namespace
+
+int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   try {
-    const Arguments a(args,
-                      {"material", "sigma-s", "sigma-a", "eta", "radius", "width", "height",
-                       "out", "exposure", "backend", "precision", "device"},
-                      {"help"});
+    const Arguments a(args, kSceneOptions, {"help"});
+    if (a.has("help")) {
+      out << kScreenshotHelp;
+      return 0;
+    }
+    const Scene sc = resolve_scene(a);
+    ui::ExplorerParams p;
+    p.material = sc.material;
+    p.rgb = true;
+    p.linked = false;
+    for (int c = 0; c < 3; ++c) {
+      p.sigma_s_per_mm[c] = static_cast<float>(sc.rgb[c].sigma_s_per_mm);
+      p.sigma_a_per_mm[c] = static_cast<float>(sc.rgb[c].sigma_a_per_mm);
+    }
+    p.eta = static_cast<float>(sc.rgb[0].eta);
+    p.radius_mm = static_cast<float>(sc.radius);
+    p.exposure = static_cast<float>(sc.exposure);
+    p.backend = sc.backend == "opencl";
+    p.precision = sc.precision == "float";
+    p.device = std::max(0, sc.device);
+    const Image image = screenshot_headless(p, static_cast<int>(sc.width), static_cast<int>(sc.height));
+    if (!write_png(sc.path, image.width, image.height, image.rgba)) {
+      err << "sss-explorer screenshot: cannot write " << sc.path << "\n";
+      return 1;
+    }
+    err << "sss-explorer screenshot: wrote " << sc.path << " (" << image.width << "x"
+        << image.height << ", the explorer window, " << sc.what << ", R0 = "
+        << format_number(sc.radius) << " mm; GL: " << image.renderer << ")\n";
+    return 0;
+  } catch (const UsageError& e) {
+    err << "sss-explorer screenshot: " << e.what() << "\n";
+  } catch (const ParameterError& e) {
+    err << "sss-explorer screenshot: " << e.what() << " (--" << e.parameter() << ")\n";
+  } catch (const std::exception& e) {
+    err << "sss-explorer screenshot: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}
+
+int run_render(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    const Arguments a(args, kSceneOptions, {"help"});
     if (a.has("help")) {
       out << kRenderHelp;
       return 0;
     }
-    std::vector<Medium> rgb(3);
-    std::string what;
-    if (const auto name = a.text("material")) {
-      const Material* m = find_material(*name);
-      if (!m)
-        throw UsageError("--material: unknown material '" + *name + "' (known: " +
-                         material_names() + ")");
-      for (int c = 0; c < 3; ++c) rgb[c] = m->channel(c);
-      what = m->name;
-      if (a.has("sigma-s") || a.has("sigma-a"))
-        throw UsageError("give --material or --sigma-s/--sigma-a, not both");
-    } else {
-      if (!a.has("sigma-s") || !a.has("sigma-a"))
-        throw UsageError("give --material, or both --sigma-s and --sigma-a");
-      const auto s = channel_values(a, "sigma-s"), ab = channel_values(a, "sigma-a");
-      for (int c = 0; c < 3; ++c) rgb[c] = {s[c], ab[c], 1.3};
-      what = "custom medium";
-    }
-    if (const auto eta = a.number("eta"))
-      for (Medium& m : rgb) m.eta = *eta;
-    const auto radius = a.number("radius");
-    if (!radius) throw UsageError("missing --radius");
-    const auto width = a.integer("width"), height = a.integer("height");
-    if (!width || !height) throw UsageError("missing --width or --height");
-    if (*width < 16 || *width > 8192)
-      throw ParameterError("width", double(*width), "[16, 8192] pixels", "");
-    if (*height < 16 || *height > 8192)
-      throw ParameterError("height", double(*height), "[16, 8192] pixels", "");
-    const auto path = a.text("out");
-    if (!path || path->empty()) throw UsageError("missing --out FILE.png");
-    const double exposure = a.number("exposure").value_or(0.0);
-    require_in_range("exposure", exposure, -20, 20, "stops");
-    for (const Medium& m : rgb) {
-      validate(m);
-      validate_radius(m, *radius);
-    }
-    if (std::isinf(*radius)) throw UsageError("--radius: a rendered sphere needs a finite radius");
-
+    const Scene sc = resolve_scene(a);
     std::unique_ptr<SeriesSummer> summer;
-    const std::string backend = a.text("backend").value_or("cpu");
-    const std::string precision = a.text("precision").value_or("double");
-    if (backend != "cpu" && backend != "opencl")
-      throw UsageError("--backend: '" + backend + "' is not one of cpu, opencl");
-    if (backend == "opencl") {
+    if (sc.backend == "opencl") {
       OpenClOptions o;
-      o.precision = precision;
-      o.device = static_cast<int>(a.integer("device").value_or(-1));
+      o.precision = sc.precision;
+      o.device = sc.device;
       o.log = &err;
       std::string why;
       summer = make_opencl_summer(o, &why);
@@ -126,6 +212,12 @@ int run_render(const std::vector<std::string>& args, std::ostream& out, std::ost
         err << "sss-explorer render: OpenCL unavailable: " << why
             << "; falling back to the CPU path (double)\n";
     }
+    const std::vector<Medium>& rgb = sc.rgb;
+    const double exposure = sc.exposure;
+    const auto radius = std::optional<double>(sc.radius);
+    const auto width = std::optional<long long>(sc.width), height = std::optional<long long>(sc.height);
+    const auto path = std::optional<std::string>(sc.path);
+    const std::string& what = sc.what;
     const double radius_px = 0.46 * static_cast<double>(std::min(*width, *height));
     const SphereTable table =
         make_sphere_table(rgb, *radius, table_samples_for(radius_px), {}, summer.get());

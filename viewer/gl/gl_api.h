@@ -20,6 +20,8 @@ using ProcLoader = void* (*)(const char* name);
   X(PFNGLENABLEPROC, Enable)                                                      \
   X(PFNGLDISABLEPROC, Disable)                                                    \
   X(PFNGLBLENDFUNCPROC, BlendFunc)                                                \
+  X(PFNGLBLENDFUNCSEPARATEPROC, BlendFuncSeparate)                                \
+  X(PFNGLBLENDEQUATIONPROC, BlendEquation)                                        \
   X(PFNGLSCISSORPROC, Scissor)                                                    \
   X(PFNGLPIXELSTOREIPROC, PixelStorei)                                            \
   X(PFNGLREADPIXELSPROC, ReadPixels)                                              \

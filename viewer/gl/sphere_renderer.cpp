@@ -3,6 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include "gl/shader.h"
+
 namespace sss::gl {
 namespace {
 
@@ -47,43 +49,12 @@ void main() {
 }
 )";
 
-GLuint compile(const Api& gl, GLenum type, const char* source, std::string* error) {
-  const GLuint shader = gl.CreateShader(type);
-  gl.ShaderSource(shader, 1, &source, nullptr);
-  gl.CompileShader(shader);
-  GLint ok = 0;
-  gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
-    *error = std::string("shader compile failed: ") + log;
-    gl.DeleteShader(shader);
-    return 0;
-  }
-  return shader;
-}
-
 }  // namespace
 
 bool SphereRenderer::init(const Api& api, std::string* error) {
   api_ = &api;
-  const GLuint vs = compile(api, GL_VERTEX_SHADER, kVertexShader, error);
-  const GLuint fs = vs ? compile(api, GL_FRAGMENT_SHADER, kFragmentShader, error) : 0;
-  if (!fs) return false;
-  program_ = api.CreateProgram();
-  api.AttachShader(program_, vs);
-  api.AttachShader(program_, fs);
-  api.LinkProgram(program_);
-  api.DeleteShader(vs);
-  api.DeleteShader(fs);
-  GLint ok = 0;
-  api.GetProgramiv(program_, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    api.GetProgramInfoLog(program_, sizeof log, nullptr, log);
-    *error = std::string("shader link failed: ") + log;
-    return false;
-  }
+  program_ = link_program(api, kVertexShader, kFragmentShader, error);
+  if (!program_) return false;
   u_table_ = api.GetUniformLocation(program_, "table");
   u_aspect_ = api.GetUniformLocation(program_, "aspect");
   u_scale_ = api.GetUniformLocation(program_, "scale");

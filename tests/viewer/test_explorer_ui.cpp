@@ -1,0 +1,83 @@
+// The real explorer panels driven headless for several frames: a parameter change must
+// change the curves and the sphere; bad input keeps the last good result and says why.
+#include <catch2/catch.hpp>
+#include <imgui.h>
+
+#include "app/explorer_app.h"
+#include "headless/osmesa_context.h"
+
+using namespace sss;
+
+namespace {
+
+struct Harness {
+  std::unique_ptr<OsMesaContext> context;
+  ImGuiContext* imgui = nullptr;
+  ExplorerApp app;
+  int w = 900, h = 600;
+
+  Harness() {
+    std::string error;
+    context = OsMesaContext::create(w, h, &error);
+    REQUIRE(context);
+    imgui = ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;
+    io.DisplaySize = ImVec2(float(w), float(h));
+    io.DeltaTime = 1.0f / 60;
+    REQUIRE(app.init(context->api(), /*synchronous=*/true, &error));
+  }
+  ~Harness() { ImGui::DestroyContext(imgui); }
+
+  std::vector<unsigned char> frames(int n) {
+    for (int i = 0; i < n; ++i) {
+      ImGui::NewFrame();
+      app.build_ui();
+      ImGui::Render();
+      app.render(w, h);
+    }
+    return context->read_rgba();
+  }
+};
+
+double mean_abs_difference(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b,
+                           int w, int x0, int y0, int x1, int y1) {
+  double sum = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t i = (static_cast<std::size_t>(y) * w + x) * 4 + c;
+        sum += std::abs(int(a[i]) - int(b[i]));
+      }
+  return sum / ((x1 - x0) * (y1 - y0) * 3.0);
+}
+
+}  // namespace
+
+TEST_CASE("changing the radius changes the curves and the sphere", "[viewer][ui]") {
+  Harness t;
+  const auto before = t.frames(3);
+  REQUIRE(t.app.shown());
+  const double ratio_before = t.app.shown()->ratio[0].y[100];
+  t.app.params.radius_mm = 3.0f;
+  const auto after = t.frames(3);
+  REQUIRE(t.app.shown());
+  const double ratio_after = t.app.shown()->ratio[0].y[100];
+  CHECK(ratio_after != Approx(ratio_before).epsilon(1e-3));
+  // The sphere panel (bottom left) and the plot panel (right) both repaint.
+  CHECK(mean_abs_difference(before, after, t.w, 10, t.h - 250, 280, t.h - 10) > 1.0);
+  CHECK(mean_abs_difference(before, after, t.w, 320, 40, t.w - 20, 300) > 0.5);
+}
+
+TEST_CASE("an invalid radius keeps the last good result and shows the error", "[viewer][ui]") {
+  Harness t;
+  t.frames(2);
+  REQUIRE(t.app.shown());
+  const double kept = t.app.shown()->reflectance[0].y[10];
+  t.app.params.sigma_s_per_mm = {0.01f, 0.01f, 0.01f};  // z0 = 1/(σs' + σa) ≈ 20 mm > R0
+  t.app.params.material = -1;
+  t.frames(2);
+  CHECK_THAT(t.app.status().error, Catch::Contains("radius") && Catch::Contains("valid range"));
+  REQUIRE(t.app.shown());
+  CHECK(t.app.shown()->reflectance[0].y[10] == kept);
+}

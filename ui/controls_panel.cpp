@@ -1,0 +1,86 @@
+#include "controls_panel.h"
+
+#include <imgui.h>
+
+#include "materials.h"  // the preset table (data only)
+
+namespace sss::ui {
+
+ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
+                             int opencl_devices) {
+  const ExplorerParams before = p;
+  ControlsResult r;
+  const auto& materials = jensen_materials();
+  const char* current = p.material >= 0 ? materials[p.material].name : "Custom";
+  if (ImGui::BeginCombo("Material", current)) {
+    if (ImGui::Selectable("Custom", p.material < 0)) p.material = -1;
+    for (int i = 0; i < static_cast<int>(materials.size()); ++i) {
+      if (ImGui::Selectable(materials[i].name, p.material == i)) {
+        p.material = i;
+        for (int c = 0; c < 3; ++c) {
+          p.sigma_s_per_mm[c] = static_cast<float>(materials[i].sigma_s_per_mm[c]);
+          p.sigma_a_per_mm[c] = static_cast<float>(materials[i].sigma_a_per_mm[c]);
+        }
+        p.eta = static_cast<float>(materials[i].eta);
+      }
+    }
+    ImGui::EndCombo();
+  }
+  ImGui::Checkbox("RGB", &p.rgb);
+  ImGui::SameLine();
+  ImGui::Checkbox("Link channels", &p.linked);
+  const ImGuiSliderFlags log = ImGuiSliderFlags_Logarithmic;
+  const char* names[3] = {"r", "g", "b"};
+  const int channels = p.rgb && !p.linked ? 3 : 1;
+  bool coefficient_edit = false;
+  for (int c = 0; c < channels; ++c) {
+    ImGui::PushID(c);
+    char label[32];
+    std::snprintf(label, sizeof label, "sigma_s' %s (mm^-1)", channels > 1 ? names[c] : "");
+    coefficient_edit |= ImGui::SliderFloat(label, &p.sigma_s_per_mm[c], 0.01f, 100.0f, "%.4g", log);
+    r.dragging |= ImGui::IsItemActive();
+    std::snprintf(label, sizeof label, "sigma_a %s (mm^-1)", channels > 1 ? names[c] : "");
+    coefficient_edit |= ImGui::SliderFloat(label, &p.sigma_a_per_mm[c], 0.0f, 10.0f, "%.4g", log);
+    r.dragging |= ImGui::IsItemActive();
+    ImGui::PopID();
+  }
+  if (coefficient_edit) {
+    p.material = -1;
+    if (channels == 1) {  // linked: one slider sets every channel
+      p.sigma_s_per_mm = {p.sigma_s_per_mm[0], p.sigma_s_per_mm[0], p.sigma_s_per_mm[0]};
+      p.sigma_a_per_mm = {p.sigma_a_per_mm[0], p.sigma_a_per_mm[0], p.sigma_a_per_mm[0]};
+    }
+  }
+  if (ImGui::SliderFloat("eta", &p.eta, 1.0f, 2.0f, "%.3f")) p.material = -1;
+  r.dragging |= ImGui::IsItemActive();
+  ImGui::BeginDisabled(p.half_space);
+  ImGui::SliderFloat("Radius (mm)", &p.radius_mm, 0.5f, 10000.0f, "%.4g", log);
+  r.dragging |= ImGui::IsItemActive();
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::Checkbox("inf", &p.half_space);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Half-space: the planar dipole is exact");
+
+  ImGui::Separator();
+  ImGui::Combo("Backend", &p.backend, "CPU\0OpenCL\0");
+  ImGui::BeginDisabled(p.backend == 0);
+  ImGui::Combo("Precision", &p.precision, "double\0float\0");
+  ImGui::SliderInt("Device", &p.device, 0, std::max(0, opencl_devices - 1));
+  ImGui::EndDisabled();
+  ImGui::SliderFloat("Accuracy (log10)", &p.log10_tolerance, -16.0f, -4.0f, "1e%.0f");
+  ImGui::SliderFloat("Exposure (stops)", &p.exposure, -8.0f, 8.0f, "%.1f");
+  ImGui::Checkbox("Planar dipole", &p.show_planar);
+  ImGui::SameLine();
+  ImGui::Checkbox("Log distance", &p.log_distance);
+
+  if (!status.error.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
+    ImGui::TextWrapped("%s", status.error.c_str());
+    ImGui::PopStyleColor();
+    ImGui::TextDisabled("(showing the last good result)");
+  }
+  r.changed = p != before;
+  return r;
+}
+
+}  // namespace sss::ui

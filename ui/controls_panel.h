@@ -1,0 +1,18 @@
+// The controls: σs', σa and radius on logarithmic sliders (Ctrl+click to type), η, mono
+// or RGB with linked or separate channels, the [JMLH01] presets, backend, precision,
+// accuracy and exposure. Edits ExplorerParams only.
+#pragma once
+
+#include "explorer_params.h"
+
+namespace sss::ui {
+
+struct ControlsResult {
+  bool changed = false;   // a parameter differs from before the call
+  bool dragging = false;  // a slider is being dragged: a fast preview is wanted
+};
+
+ControlsResult draw_controls(ExplorerParams& params, const ExplorerStatus& status,
+                             int opencl_devices);
+
+}  // namespace sss::ui

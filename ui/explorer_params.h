@@ -1,0 +1,47 @@
+// What the explorer's panels edit, and what they show: plain data, no physics and no GL.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace sss::ui {
+
+struct ExplorerParams {
+  int material = 8;                   // index into jensen_materials(); -1: custom
+  bool rgb = true;                    // false: one (grey) channel, the red one's values
+  bool linked = true;                 // custom RGB: one slider drives all channels
+  std::array<float, 3> sigma_s_per_mm = {0.74f, 0.88f, 1.01f};
+  std::array<float, 3> sigma_a_per_mm = {0.032f, 0.17f, 0.48f};
+  float eta = 1.3f;
+  float radius_mm = 10.0f;            // 0.5 mm .. 10 m
+  bool half_space = false;            // radius ∞
+  int backend = 0;                    // 0 cpu, 1 opencl
+  int precision = 0;                  // 0 double, 1 float (OpenCL)
+  int device = 0;
+  float log10_tolerance = -16.0f;     // series truncation, relative to the peak
+  float exposure = 0.0f;              // stops
+  bool show_planar = false;
+  bool log_distance = false;
+
+  bool operator==(const ExplorerParams& o) const;
+  bool operator!=(const ExplorerParams& o) const { return !(*this == o); }
+};
+
+// One curve of the plot: y against x, drawn in `colour` (ImGui packed ABGR).
+struct PlotSeries {
+  std::string label;
+  unsigned colour = 0xffffffff;
+  bool dashed = false;
+  std::vector<double> x, y;
+};
+
+// What the last finished computation produced, for the panels to show.
+struct ExplorerStatus {
+  bool computing = false;
+  bool preview = false;       // the shown result is a fast preview (while dragging)
+  std::string error;          // inline error: the last good result stays on screen
+  std::string summary;        // compute time, terms, backend, device, error estimate
+};
+
+}  // namespace sss::ui

@@ -1,0 +1,24 @@
+// Line plots drawn with ImDrawList (ImPlot is not packaged): linear or log axes with
+// ticks, labels and units, a legend, a hover readout, wheel zoom and double-click reset.
+// The data (PlotSeries) is built elsewhere; the same data goes to PNG and CSV.
+#pragma once
+
+#include "explorer_params.h"
+
+namespace sss::ui {
+
+struct PlotView {
+  bool log_x = false, log_y = true;
+  bool auto_fit = true;           // refit to the data every frame until the user zooms
+  double x_min = 0, x_max = 1, y_min = 1e-6, y_max = 1;
+  double y_decades = 10;          // auto-fit: how far below the highest value to show
+};
+
+// Fits the view to the data (positive values only on log axes).
+void fit_view(const std::vector<PlotSeries>& series, PlotView& view);
+
+// Draws at the cursor, `width` × `height` pixels, in the current ImGui window.
+void draw_plot(const char* id, const std::vector<PlotSeries>& series, PlotView& view,
+               float width, float height, const char* x_label, const char* y_label);
+
+}  // namespace sss::ui

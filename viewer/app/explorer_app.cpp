@@ -1,0 +1,146 @@
+#include "app/explorer_app.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <algorithm>
+
+#include "controls_panel.h"
+#include "opencl_series.h"
+
+namespace sss {
+
+bool ExplorerApp::init(const gl::Api& api, bool synchronous, std::string* error) {
+  api_ = &api;
+  if (!sphere_.init(api, error) || !imgui_.init(api, error)) return false;
+  if (!synchronous) worker_ = std::make_unique<ComputeWorker>();
+  opencl_devices_ = static_cast<int>(opencl_devices().size());
+  reflectance_view_.y_decades = 8;
+  ratio_view_.log_y = false;
+  return true;
+}
+
+void ExplorerApp::request(bool preview) {
+  ComputeRequest r;
+  r.params = params;
+  r.preview = preview;
+  r.generation = ++generation_;
+  r.table_samples = table_samples_for(std::max(64.0f, sphere_rect_[2] * 0.46f));
+  requested_ = params;
+  status_.computing = true;
+  if (worker_) {
+    worker_->submit(r);
+  } else {
+    adopt(compute_explorer(r));
+  }
+}
+
+void ExplorerApp::adopt(ComputeResult result) {
+  status_.computing = busy();
+  if (!result.error.empty()) {
+    status_.error = result.error;  // keep showing the last good result
+    return;
+  }
+  status_.error.clear();
+  status_.preview = result.preview;
+  status_.summary = result.summary;
+  shown_ = std::move(result);
+  uploaded_ = false;
+}
+
+void ExplorerApp::build_ui() {
+  if (worker_)
+    if (auto done = worker_->take()) adopt(std::move(*done));
+  ImGuiIO& io = ImGui::GetIO();
+  if (!io.WantTextInput) {
+    // ImGui 1.86 indexes keys by the platform's codes (GLFW's here).
+    if (ImGui::IsKeyPressed(GLFW_KEY_F1) || ImGui::IsKeyPressed(GLFW_KEY_H)) show_help = !show_help;
+    if (ImGui::IsKeyPressed(GLFW_KEY_R)) reflectance_view_.auto_fit = ratio_view_.auto_fit = true;
+    if (ImGui::IsKeyPressed(GLFW_KEY_KP_ADD) || ImGui::IsKeyPressed(GLFW_KEY_EQUAL))
+      params.exposure = std::min(8.0f, params.exposure + 0.5f);
+    if (ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT) || ImGui::IsKeyPressed(GLFW_KEY_MINUS))
+      params.exposure = std::max(-8.0f, params.exposure - 0.5f);
+  }
+  const float w = io.DisplaySize.x, h = io.DisplaySize.y;
+  const float left = std::clamp(w * 0.32f, 300.0f, 460.0f);
+  const float sphere_side = std::min(left, h * 0.5f);
+  const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                 ImGuiWindowFlags_NoCollapse;
+
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(ImVec2(left, h - sphere_side));
+  ImGui::Begin("Controls", nullptr, fixed);
+  ImGui::PushItemWidth(-150);
+  const ui::ControlsResult c = ui::draw_controls(params, status_, opencl_devices_);
+  ImGui::PopItemWidth();
+  ImGui::TextDisabled("F1: help");
+  ImGui::End();
+
+  ImGui::SetNextWindowPos(ImVec2(0, h - sphere_side));
+  ImGui::SetNextWindowSize(ImVec2(left, sphere_side));
+  ImGui::Begin("Sphere: left exact, right dipole", nullptr, fixed | ImGuiWindowFlags_NoBackground);
+  const ImVec2 at = ImGui::GetCursorScreenPos(), room = ImGui::GetContentRegionAvail();
+  sphere_rect_[0] = at.x;
+  sphere_rect_[1] = at.y;
+  sphere_rect_[2] = room.x;
+  sphere_rect_[3] = room.y;
+  if (shown_ && !shown_->has_sphere) ImGui::TextWrapped("Half-space: no sphere to show.");
+  ImGui::End();
+
+  ImGui::SetNextWindowPos(ImVec2(left, 0));
+  ImGui::SetNextWindowSize(ImVec2(w - left, h));
+  ImGui::Begin("Reflectance", nullptr, fixed);
+  const float plot_w = ImGui::GetContentRegionAvail().x;
+  const float plot_h = ImGui::GetContentRegionAvail().y - 2 * ImGui::GetTextLineHeightWithSpacing();
+  static const std::vector<ui::PlotSeries> none;
+  reflectance_view_.log_x = ratio_view_.log_x = params.log_distance;
+  ui::draw_plot("reflectance", shown_ ? shown_->reflectance : none, reflectance_view_, plot_w,
+                plot_h * 0.62f, "geodesic distance s (mm)", "R (mm^-2, per unit power)");
+  ui::draw_plot("ratio", shown_ ? shown_->ratio : none, ratio_view_, plot_w, plot_h * 0.38f,
+                "geodesic distance s (mm)", "exact / dipole");
+  ImGui::TextWrapped("%s%s", status_.computing ? "[computing] " : "", status_.summary.c_str());
+  ImGui::End();
+
+  if (show_help) {
+    ImGui::SetNextWindowPos(ImVec2(w * 0.5f, h * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    ImGui::Begin("Help", &show_help, ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::Text("F1 / H      this help");
+    ImGui::Text("R           reset the plots' zoom");
+    ImGui::Text("+ / -       exposure up / down half a stop");
+    ImGui::Text("Ctrl+click  type a slider's value");
+    ImGui::Text("wheel       zoom the distance axis; double-click resets");
+    ImGui::Text("F12         screenshot to sss-explorer-screenshot.png");
+    ImGui::End();
+  }
+
+  if (first_ || c.changed || (was_dragging_ && !c.dragging) || params != requested_) {
+    const bool preview = c.dragging;
+    if (first_ || params != requested_ || !preview) request(preview);
+    first_ = false;
+  }
+  was_dragging_ = c.dragging;
+}
+
+void ExplorerApp::render(int fb_width, int fb_height) {
+  const gl::Api& gl = *api_;
+  gl.Disable(GL_SCISSOR_TEST);
+  gl.Viewport(0, 0, fb_width, fb_height);
+  gl.ClearColor(0.08f, 0.08f, 0.09f, 1.0f);
+  gl.Clear(GL_COLOR_BUFFER_BIT);
+  const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+  if (shown_ && shown_->has_sphere && sphere_rect_[2] > 8 && sphere_rect_[3] > 8) {
+    if (!uploaded_) {
+      sphere_.upload(shown_->table);
+      uploaded_ = true;
+    }
+    gl.Disable(GL_BLEND);
+    sphere_.draw(static_cast<int>(sphere_rect_[0] * scale.x),
+                 static_cast<int>(fb_height - (sphere_rect_[1] + sphere_rect_[3]) * scale.y),
+                 static_cast<int>(sphere_rect_[2] * scale.x),
+                 static_cast<int>(sphere_rect_[3] * scale.y), params.exposure);
+  }
+  imgui_.render(ImGui::GetDrawData(), fb_width, fb_height);
+}
+
+}  // namespace sss

@@ -1,0 +1,49 @@
+// The explorer itself: panels, curves and the split sphere, one ImGui frame at a time.
+// The platform (GLFW window or OSMesa) owns the context and the ImGui platform side;
+// this class builds the UI and draws it with the GL renderers.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "app/explorer_compute.h"
+#include "gl/imgui_renderer.h"
+#include "gl/sphere_renderer.h"
+#include "plot.h"
+
+namespace sss {
+
+class ExplorerApp {
+ public:
+  // synchronous: compute on the calling thread (headless screenshots, tests).
+  bool init(const gl::Api& api, bool synchronous, std::string* error);
+  // Between ImGui::NewFrame() and ImGui::Render().
+  void build_ui();
+  // After ImGui::Render(): the sphere into its panel's rectangle, then the UI.
+  void render(int framebuffer_width, int framebuffer_height);
+
+  ui::ExplorerParams params;
+  const ui::ExplorerStatus& status() const { return status_; }
+  const ComputeResult* shown() const { return shown_ ? &*shown_ : nullptr; }
+  bool busy() const { return worker_ && worker_->busy(); }
+  bool show_help = false;
+
+ private:
+  void request(bool preview);
+  void adopt(ComputeResult result);
+
+  const gl::Api* api_ = nullptr;
+  gl::SphereRenderer sphere_;
+  gl::ImGuiRenderer imgui_;
+  std::unique_ptr<ComputeWorker> worker_;
+  std::optional<ComputeResult> shown_;  // the last good result
+  ui::ExplorerStatus status_;
+  ui::PlotView reflectance_view_, ratio_view_;
+  std::uint64_t generation_ = 0;
+  ui::ExplorerParams requested_;
+  bool was_dragging_ = false, first_ = true, uploaded_ = false;
+  int opencl_devices_ = 0;
+  float sphere_rect_[4] = {0, 0, 0, 0};  // x, y, w, h in ImGui pixels
+};
+
+}  // namespace sss

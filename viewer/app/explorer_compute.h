@@ -1,0 +1,59 @@
+// Turning the panels' parameters into what the explorer shows: the curves and the sphere
+// table, computed off the UI thread by a latest-request-wins worker.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "explorer_params.h"
+#include "sphere_table.h"
+
+namespace sss {
+
+struct ComputeRequest {
+  ui::ExplorerParams params;
+  bool preview = false;            // while dragging: tolerance 1e-8, fewer samples
+  std::size_t table_samples = 512; // sized to the sphere's pixels
+  std::uint64_t generation = 0;
+};
+
+struct ComputeResult {
+  std::uint64_t generation = 0;
+  bool preview = false;
+  std::string error;               // non-empty: nothing else is valid
+  std::vector<ui::PlotSeries> reflectance, ratio;
+  bool has_sphere = false;         // false for the half-space
+  SphereTable table;
+  double milliseconds = 0;
+  std::string summary;
+};
+
+// Synchronous: what the worker runs, and what the headless paths call directly.
+ComputeResult compute_explorer(const ComputeRequest& request);
+
+class ComputeWorker {
+ public:
+  ComputeWorker();
+  ~ComputeWorker();
+  // Replaces any request not yet started: only the latest one is computed next.
+  void submit(ComputeRequest request);
+  // The newest finished result, once.
+  std::optional<ComputeResult> take();
+  bool busy() const;
+
+ private:
+  void run();
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<ComputeRequest> pending_;
+  std::optional<ComputeResult> done_;
+  bool working_ = false, stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace sss

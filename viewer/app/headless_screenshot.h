@@ -1,0 +1,14 @@
+// The whole explorer window rendered offscreen through OSMesa: the same ExplorerApp,
+// panels and renderers as the window, computing synchronously.
+#pragma once
+
+#include "app/explorer_app.h"
+#include "headless/headless_render.h"
+
+namespace sss {
+
+// Runs `frames` frames of the explorer at width × height with `params` and returns the
+// last. Throws std::runtime_error when no GL context can be made.
+Image screenshot_headless(const ui::ExplorerParams& params, int width, int height, int frames = 3);
+
+}  // namespace sss
