@@ -10,7 +10,7 @@ namespace sss::ui {
 struct ExplorerParams {
   int material = 8;                   // index into jensen_materials(); -1: custom
   bool rgb = true;                    // false: one (grey) channel, the red one's values
-  bool linked = true;                 // custom RGB: one slider drives all channels
+  bool linked = false;                // custom RGB: one slider drives all channels
   std::array<float, 3> sigma_s_per_mm = {0.74f, 0.88f, 1.01f};
   std::array<float, 3> sigma_a_per_mm = {0.032f, 0.17f, 0.48f};
   float eta = 1.3f;
