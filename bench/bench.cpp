@@ -245,22 +245,26 @@ std::string opencl_table(const char* self, int runs) {
      "alternating with a CPU run so that both see the same machine. GFLOP/s count "
      << sss::kLegendreFlopsPerTerm << " flops per term and sample; both sums include their "
      "per-call set-up (tables, and for OpenCL the uploads and read-back).\n\n";
-  md << "| series sum, 3 channels | time (ms) | GFLOP/s | cores | GFLOP/s per core | per core vs CPU core |\n"
-        "|---|---:|---:|---:|---:|---:|\n";
+  md << "| series sum, 3 channels | time (ms) | GFLOP/s | cores | GFLOP/s per core | per core vs CPU core | back-to-back runs: time (ms), per core vs CPU core |\n"
+        "|---|---:|---:|---:|---:|---:|---:|\n";
   for (const char* precision : {"double", "float"}) {
     auto summer = opencl(precision);
     if (!summer) continue;
     summer->sum(setup.request);  // warm
     const auto [t_cpu, t] = alternating_medians(
         2 * runs, [&] { cpu.sum(setup.request); }, [&] { summer->sum(setup.request); });
+    // Back to back: PoCL's threads stay awake and its tables stay in cache.
+    const double t_cpu_b2b = median_seconds(runs, [&] { cpu.sum(setup.request); });
+    const double t_b2b = median_seconds(runs, [&] { summer->sum(setup.request); });
     const double cpu_rate = setup.flops / t_cpu * 1e-9;
     const double rate = setup.flops / t * 1e-9, per_core = rate / d.compute_units;
-    std::snprintf(line, sizeof line, "| CPU core, double (`%s`), beside the next row | %.3f | %.1f | 1 | %.1f | 100%% |\n",
-                  sss::legendre_series_isa(), t_cpu * 1e3, cpu_rate, cpu_rate);
+    std::snprintf(line, sizeof line, "| CPU core, double (`%s`), beside the next row | %.3f | %.1f | 1 | %.1f | 100%% | %.3f |\n",
+                  sss::legendre_series_isa(), t_cpu * 1e3, cpu_rate, cpu_rate, t_cpu_b2b * 1e3);
     md << line;
-    std::snprintf(line, sizeof line, "| OpenCL, %s | %.3f | %.1f | %u | %.1f | %.0f%% |\n",
+    std::snprintf(line, sizeof line, "| OpenCL, %s | %.3f | %.1f | %u | %.1f | %.0f%% | %.3f, %.0f%% |\n",
                   precision == std::string("double") ? "double" : "float (low orders in double)",
-                  t * 1e3, rate, d.compute_units, per_core, 100 * per_core / cpu_rate);
+                  t * 1e3, rate, d.compute_units, per_core, 100 * per_core / cpu_rate, t_b2b * 1e3,
+                  100 * (t_cpu_b2b / t_b2b) / d.compute_units);
     md << line;
   }
 
