@@ -17,11 +17,9 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
     for (int i = 0; i < static_cast<int>(materials.size()); ++i) {
       if (ImGui::Selectable(materials[i].name, p.material == i)) {
         p.material = i;
-        for (int c = 0; c < 3; ++c) {
-          p.sigma_s_per_mm[c] = static_cast<float>(materials[i].sigma_s_per_mm[c]);
-          p.sigma_a_per_mm[c] = static_cast<float>(materials[i].sigma_a_per_mm[c]);
-        }
-        p.eta = static_cast<float>(materials[i].eta);
+        p.sigma_s_per_mm = materials[i].sigma_s_per_mm;
+        p.sigma_a_per_mm = materials[i].sigma_a_per_mm;
+        p.eta = materials[i].eta;
       }
     }
     ImGui::EndCombo();
@@ -30,6 +28,10 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
   ImGui::SameLine();
   ImGui::Checkbox("Link channels", &p.linked);
   const ImGuiSliderFlags log = ImGuiSliderFlags_Logarithmic;
+  auto slider = [](const char* label, double* v, double lo, double hi, const char* format,
+                   ImGuiSliderFlags flags) {
+    return ImGui::SliderScalar(label, ImGuiDataType_Double, v, &lo, &hi, format, flags);
+  };
   const char* names[3] = {"r", "g", "b"};
   const int channels = p.rgb && !p.linked ? 3 : 1;
   bool coefficient_edit = false;
@@ -37,10 +39,10 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
     ImGui::PushID(c);
     char label[32];
     std::snprintf(label, sizeof label, "sigma_s' %s (mm^-1)", channels > 1 ? names[c] : "");
-    coefficient_edit |= ImGui::SliderFloat(label, &p.sigma_s_per_mm[c], 0.01f, 100.0f, "%.4g", log);
+    coefficient_edit |= slider(label, &p.sigma_s_per_mm[c], 0.01, 100.0, "%.4g", log);
     r.dragging |= ImGui::IsItemActive();
     std::snprintf(label, sizeof label, "sigma_a %s (mm^-1)", channels > 1 ? names[c] : "");
-    coefficient_edit |= ImGui::SliderFloat(label, &p.sigma_a_per_mm[c], 0.0f, 10.0f, "%.4g", log);
+    coefficient_edit |= slider(label, &p.sigma_a_per_mm[c], 0.0, 10.0, "%.4g", log);
     r.dragging |= ImGui::IsItemActive();
     ImGui::PopID();
   }
@@ -51,10 +53,10 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
       p.sigma_a_per_mm = {p.sigma_a_per_mm[0], p.sigma_a_per_mm[0], p.sigma_a_per_mm[0]};
     }
   }
-  if (ImGui::SliderFloat("eta", &p.eta, 1.0f, 2.0f, "%.3f")) p.material = -1;
+  if (slider("eta", &p.eta, 1.0, 2.0, "%.3f", 0)) p.material = -1;
   r.dragging |= ImGui::IsItemActive();
   ImGui::BeginDisabled(p.half_space);
-  ImGui::SliderFloat("Radius (mm)", &p.radius_mm, 0.5f, 10000.0f, "%.4g", log);
+  slider("Radius (mm)", &p.radius_mm, 0.5, 10000.0, "%.4g", log);
   r.dragging |= ImGui::IsItemActive();
   ImGui::EndDisabled();
   ImGui::SameLine();
@@ -73,6 +75,9 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
   ImGui::SameLine();
   ImGui::Checkbox("Log distance", &p.log_distance);
 
+  r.export_figure = ImGui::Button("Export figure (PNG, CSV, JSON)");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Writes sss-figure.png, .csv and .json in the working directory");
   if (!status.error.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
     ImGui::TextWrapped("%s", status.error.c_str());

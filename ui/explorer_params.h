@@ -11,10 +11,11 @@ struct ExplorerParams {
   int material = 8;                   // index into jensen_materials(); -1: custom
   bool rgb = true;                    // false: one (grey) channel, the red one's values
   bool linked = false;                // custom RGB: one slider drives all channels
-  std::array<float, 3> sigma_s_per_mm = {0.74f, 0.88f, 1.01f};
-  std::array<float, 3> sigma_a_per_mm = {0.032f, 0.17f, 0.48f};
-  float eta = 1.3f;
-  float radius_mm = 10.0f;            // 0.5 mm .. 10 m
+  // Doubles, so that presets and typed values reach the physics exactly as shown.
+  std::array<double, 3> sigma_s_per_mm = {0.74, 0.88, 1.01};
+  std::array<double, 3> sigma_a_per_mm = {0.032, 0.17, 0.48};
+  double eta = 1.3;
+  double radius_mm = 10.0;            // 0.5 mm .. 10 m
   bool half_space = false;            // radius ∞
   int backend = 0;                    // 0 cpu, 1 opencl
   int precision = 0;                  // 0 double, 1 float (OpenCL)

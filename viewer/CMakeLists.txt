@@ -14,6 +14,7 @@ add_library(sss_viewer STATIC
   headless/headless_render.cpp
   app/explorer_compute.cpp
   app/explorer_app.cpp
+  app/figure_export.cpp
   app/headless_screenshot.cpp
   app/window_main.cpp
 )

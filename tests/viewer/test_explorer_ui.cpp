@@ -3,7 +3,12 @@
 #include <catch2/catch.hpp>
 #include <imgui.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "app/explorer_app.h"
+#include "cli/commands.h"
+#include "png_file.h"
 #include "headless/osmesa_context.h"
 
 using namespace sss;
@@ -59,7 +64,7 @@ TEST_CASE("changing the radius changes the curves and the sphere", "[viewer][ui]
   const auto before = t.frames(3);
   REQUIRE(t.app.shown());
   const double ratio_before = t.app.shown()->ratio[0].y[100];
-  t.app.params.radius_mm = 3.0f;
+  t.app.params.radius_mm = 3.0;
   const auto after = t.frames(3);
   REQUIRE(t.app.shown());
   const double ratio_after = t.app.shown()->ratio[0].y[100];
@@ -74,10 +79,53 @@ TEST_CASE("an invalid radius keeps the last good result and shows the error", "[
   t.frames(2);
   REQUIRE(t.app.shown());
   const double kept = t.app.shown()->reflectance[0].y[10];
-  t.app.params.sigma_s_per_mm = {0.01f, 0.01f, 0.01f};  // z0 = 1/(σs' + σa) ≈ 20 mm > R0
+  t.app.params.sigma_s_per_mm = {0.01, 0.01, 0.01};  // z0 = 1/(σs' + σa) ≈ 20 mm > R0
   t.app.params.material = -1;
   t.frames(2);
   CHECK_THAT(t.app.status().error, Catch::Contains("radius") && Catch::Contains("valid range"));
   REQUIRE(t.app.shown());
   CHECK(t.app.shown()->reflectance[0].y[10] == kept);
+}
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string data_rows(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("#", 0) != 0) out += line + "\n";
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the figure export writes PNG, CSV and JSON, and its command regenerates them",
+          "[viewer][ui][export]") {
+  const std::string prefix = std::string(SSS_TEST_OUTPUT_DIR) + "/figure";
+  std::ostringstream out, err;
+  REQUIRE(cli::run({"export", "--material", "Potato", "--radius", "5", "--out", prefix}, out, err) == 0);
+  int w = 0, h = 0;
+  CHECK(!read_png(prefix + ".png", w, h).empty());
+  CHECK(w > 200);
+  const std::string csv = read_text(prefix + ".csv"), json = read_text(prefix + ".json");
+  CHECK_THAT(csv, Catch::Contains("sigma_s=0.68 mm^-1, sigma_a=0.0024 mm^-1, eta=1.3") &&
+                      Catch::Contains("radius=5 mm") && Catch::Contains("mm^-2"));
+  CHECK(data_rows(csv).rfind("distance_mm,exact_r,exact_error_r,exact_status_r,dipole_r", 0) == 0);
+  const std::string key = "\"command\": \"sss-explorer ";
+  const auto at = json.find(key);
+  REQUIRE(at != std::string::npos);
+  const std::string command = json.substr(at + key.size(), json.find('"', at + key.size()) - at - key.size());
+  std::vector<std::string> args;
+  std::istringstream words(command);
+  for (std::string word; words >> word;) args.push_back(word);
+  std::ostringstream out2, err2;
+  REQUIRE(cli::run(args, out2, err2) == 0);
+  CHECK(data_rows(read_text(prefix + ".csv")) == data_rows(csv));
 }

@@ -6,7 +6,10 @@
 
 #include <algorithm>
 
+#include "app/figure_export.h"
 #include "controls_panel.h"
+
+#include <stdexcept>
 #include "opencl_series.h"
 
 namespace sss {
@@ -91,6 +94,10 @@ void ExplorerApp::build_ui() {
   ImGui::SetNextWindowPos(ImVec2(left, 0));
   ImGui::SetNextWindowSize(ImVec2(w - left, h));
   ImGui::Begin("Reflectance", nullptr, fixed);
+  plot_rect_[0] = ImGui::GetWindowPos().x;
+  plot_rect_[1] = ImGui::GetWindowPos().y;
+  plot_rect_[2] = ImGui::GetWindowSize().x;
+  plot_rect_[3] = ImGui::GetWindowSize().y;
   const float plot_w = ImGui::GetContentRegionAvail().x;
   const float plot_h = ImGui::GetContentRegionAvail().y - 2 * ImGui::GetTextLineHeightWithSpacing();
   static const std::vector<ui::PlotSeries> none;
@@ -120,6 +127,24 @@ void ExplorerApp::build_ui() {
     first_ = false;
   }
   was_dragging_ = c.dragging;
+  export_requested |= c.export_figure;
+}
+
+std::vector<std::string> ExplorerApp::export_figure(const std::vector<unsigned char>& rgba,
+                                                    int width, int height,
+                                                    const std::string& prefix) {
+  if (!shown_) throw std::runtime_error("nothing computed yet to export");
+  const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+  const int x0 = std::clamp(int(plot_rect_[0] * scale.x), 0, width);
+  const int y0 = std::clamp(int(plot_rect_[1] * scale.y), 0, height);
+  const int x1 = std::clamp(int((plot_rect_[0] + plot_rect_[2]) * scale.x), x0, width);
+  const int y1 = std::clamp(int((plot_rect_[1] + plot_rect_[3]) * scale.y), y0, height);
+  std::vector<unsigned char> crop(static_cast<std::size_t>(x1 - x0) * (y1 - y0) * 4);
+  for (int y = y0; y < y1; ++y)
+    std::copy(&rgba[(static_cast<std::size_t>(y) * width + x0) * 4],
+              &rgba[(static_cast<std::size_t>(y) * width + x1) * 4],
+              &crop[static_cast<std::size_t>(y - y0) * (x1 - x0) * 4]);
+  return write_figure(params, *shown_, crop, x1 - x0, y1 - y0, prefix);
 }
 
 void ExplorerApp::render(int fb_width, int fb_height) {

@@ -27,6 +27,14 @@ class ExplorerApp {
   const ComputeResult* shown() const { return shown_ ? &*shown_ : nullptr; }
   bool busy() const { return worker_ && worker_->busy(); }
   bool show_help = false;
+  // Set by the panel's button; the platform reads the framebuffer back and calls
+  // export_figure (the plot panel is cropped from it).
+  bool export_requested = false;
+  // Writes <prefix>.png (the plot panel), .csv (its data, every parameter and unit in the
+  // header) and .json (the parameters and the command that regenerates all three).
+  // Returns the paths written, or throws std::runtime_error.
+  std::vector<std::string> export_figure(const std::vector<unsigned char>& rgba_top_first,
+                                         int width, int height, const std::string& prefix);
 
  private:
   void request(bool preview);
@@ -44,6 +52,7 @@ class ExplorerApp {
   bool was_dragging_ = false, first_ = true, uploaded_ = false;
   int opencl_devices_ = 0;
   float sphere_rect_[4] = {0, 0, 0, 0};  // x, y, w, h in ImGui pixels
+  float plot_rect_[4] = {0, 0, 0, 0};
 };
 
 }  // namespace sss

@@ -97,6 +97,7 @@ ComputeResult compute_explorer(const ComputeRequest& request) {
             {std::string("planar ") + name, IM_COL32(150, 150, 150, 255), true, s, pr.planar_dipole});
       r.ratio.push_back(std::move(ratio));
     }
+    r.profiles = profiles;
     r.has_sphere = !p.half_space;
     if (r.has_sphere) {
       std::vector<Medium> rgb = media;

@@ -27,6 +27,7 @@ struct ComputeResult {
   bool preview = false;
   std::string error;               // non-empty: nothing else is valid
   std::vector<ui::PlotSeries> reflectance, ratio;
+  std::vector<Profile> profiles;   // per channel, at the curves' distances (for export)
   bool has_sphere = false;         // false for the half-space
   SphereTable table;
   double milliseconds = 0;

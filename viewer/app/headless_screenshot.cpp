@@ -8,7 +8,8 @@
 
 namespace sss {
 
-Image screenshot_headless(const ui::ExplorerParams& params, int width, int height, int frames) {
+Image screenshot_headless(const ui::ExplorerParams& params, int width, int height, int frames,
+                          const std::function<void(ExplorerApp&, const Image&)>& after) {
   std::string error;
   const auto context = OsMesaContext::create(width, height, &error);
   if (!context) throw std::runtime_error(error);
@@ -37,6 +38,14 @@ Image screenshot_headless(const ui::ExplorerParams& params, int width, int heigh
     image.height = height;
     image.rgba = context->read_rgba();
     image.renderer = context->renderer();
+    if (after) {
+      try {
+        after(app, image);
+      } catch (...) {
+        ImGui::DestroyContext(imgui);
+        throw;
+      }
+    }
   }
   ImGui::DestroyContext(imgui);
   return image;

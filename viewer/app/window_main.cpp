@@ -69,14 +69,27 @@ int run_window(std::ostream& err) {
       int fw = 0, fh = 0;
       glfwGetFramebufferSize(window, &fw, &fh);
       app.render(fw, fh);
-      if (ImGui::IsKeyPressed(GLFW_KEY_F12)) {
+      const bool screenshot = ImGui::IsKeyPressed(GLFW_KEY_F12);
+      if (screenshot || app.export_requested) {
         std::vector<unsigned char> rgba(static_cast<std::size_t>(fw) * fh * 4), flipped(rgba.size());
+        api.PixelStorei(GL_PACK_ALIGNMENT, 1);
         api.ReadPixels(0, 0, fw, fh, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
         for (int y = 0; y < fh; ++y)
           std::copy(&rgba[(fh - 1 - y) * fw * 4], &rgba[(fh - y) * fw * 4], &flipped[y * fw * 4]);
-        const char* path = "sss-explorer-screenshot.png";
-        err << (write_png(path, fw, fh, flipped) ? "sss-explorer: wrote " : "cannot write ")
-            << path << "\n";
+        if (screenshot) {
+          const char* path = "sss-explorer-screenshot.png";
+          err << (write_png(path, fw, fh, flipped) ? "sss-explorer: wrote " : "cannot write ")
+              << path << "\n";
+        }
+        if (app.export_requested) {
+          app.export_requested = false;
+          try {
+            for (const std::string& f : app.export_figure(flipped, fw, fh, "sss-figure"))
+              err << "sss-explorer: wrote " << f << "\n";
+          } catch (const std::exception& e) {
+            err << "sss-explorer: export failed: " << e.what() << "\n";
+          }
+        }
       }
       glfwSwapBuffers(window);
     }

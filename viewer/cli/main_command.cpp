@@ -16,6 +16,7 @@ SYNOPSIS
                                        screenshot of it (the path is printed)
     sss-explorer render [options]      the split shaded sphere to a PNG, headless (OSMesa)
     sss-explorer screenshot [options]  the whole explorer window to a PNG, headless
+    sss-explorer export [options]      the figure: plot PNG, data CSV, parameters JSON
     sss-explorer devices               the OpenCL devices, with their indices
     sss-explorer help [COMMAND]        this text, or a command's options
 
@@ -70,6 +71,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   if (command == "devices") return run_devices(rest, out, err);
   if (command == "render") return run_render(rest, out, err);
   if (command == "screenshot") return run_screenshot(rest, out, err);
+  if (command == "export") return run_export(rest, out, err);
   if (command == "help" || command == "--help" || command == "-h") {
     if (rest.empty()) {
       out << kMainHelp;
@@ -79,14 +81,16 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       out << kRenderHelp;
     } else if (rest[0] == "screenshot") {
       out << kScreenshotHelp;
+    } else if (rest[0] == "export") {
+      out << kExportHelp;
     } else {
-      err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: profile, render)\n";
+      err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: profile, render, screenshot, export)\n";
       return 2;
     }
     return 0;
   }
   err << "sss-explorer: unknown command '" << command
-      << "' (commands: profile, render, screenshot, devices, help)\n";
+      << "' (commands: profile, render, screenshot, export, devices, help)\n";
   return 2;
 }
 

@@ -163,11 +163,11 @@ int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std:
     p.rgb = true;
     p.linked = false;
     for (int c = 0; c < 3; ++c) {
-      p.sigma_s_per_mm[c] = static_cast<float>(sc.rgb[c].sigma_s_per_mm);
-      p.sigma_a_per_mm[c] = static_cast<float>(sc.rgb[c].sigma_a_per_mm);
+      p.sigma_s_per_mm[c] = sc.rgb[c].sigma_s_per_mm;
+      p.sigma_a_per_mm[c] = sc.rgb[c].sigma_a_per_mm;
     }
-    p.eta = static_cast<float>(sc.rgb[0].eta);
-    p.radius_mm = static_cast<float>(sc.radius);
+    p.eta = sc.rgb[0].eta;
+    p.radius_mm = sc.radius;
     p.exposure = static_cast<float>(sc.exposure);
     p.backend = sc.backend == "opencl";
     p.precision = sc.precision == "float";
@@ -187,6 +187,96 @@ int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std:
     err << "sss-explorer screenshot: " << e.what() << " (--" << e.parameter() << ")\n";
   } catch (const std::exception& e) {
     err << "sss-explorer screenshot: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}
+
+const char* const kExportHelp = R"(NAME
+    sss-explorer export - the explorer's figure: the plot as PNG, its data as CSV, the
+    parameters and this command as JSON
+
+SYNOPSIS
+    sss-explorer export (--material NAME | --sigma-s S[,S,S] --sigma-a A[,A,A])
+                        --radius R|inf [--eta E] [--tolerance T] [--exposure EV]
+                        [--log-distance] [--planar] [--backend cpu|opencl]
+                        [--precision double|float] [--device N] --out PREFIX
+
+DESCRIPTION
+    Runs the explorer headless (OSMesa, 1400 x 880) and writes PREFIX.png (the plot
+    panel), PREFIX.csv (distance, and per channel exact, its error bound and status,
+    dipole, planar dipole; every parameter and unit in the header) and PREFIX.json (the
+    parameters and the command that regenerates all three). The window's "Export figure"
+    button writes the same three files and records this command.
+)";
+
+int run_export(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    const Arguments a(args,
+                      {"material", "sigma-s", "sigma-a", "eta", "radius", "tolerance",
+                       "exposure", "backend", "precision", "device", "out"},
+                      {"help", "log-distance", "planar"});
+    if (a.has("help")) {
+      out << kExportHelp;
+      return 0;
+    }
+    ui::ExplorerParams p;
+    p.linked = false;
+    if (const auto name = a.text("material")) {
+      const Material* m = find_material(*name);
+      if (!m) throw UsageError("--material: unknown material '" + *name + "'");
+      p.material = static_cast<int>(m - jensen_materials().data());
+      p.sigma_s_per_mm = m->sigma_s_per_mm;
+      p.sigma_a_per_mm = m->sigma_a_per_mm;
+      p.eta = m->eta;
+    } else {
+      if (!a.has("sigma-s") || !a.has("sigma-a"))
+        throw UsageError("give --material, or both --sigma-s and --sigma-a");
+      const auto s = a.number_list("sigma-s"), ab = a.number_list("sigma-a");
+      if (s.size() != ab.size() || (s.size() != 1 && s.size() != 3))
+        throw UsageError("--sigma-s and --sigma-a take one value each or three each");
+      p.material = -1;
+      p.rgb = s.size() == 3;
+      for (int c = 0; c < 3; ++c) {
+        p.sigma_s_per_mm[c] = s[p.rgb ? c : 0];
+        p.sigma_a_per_mm[c] = ab[p.rgb ? c : 0];
+      }
+    }
+    if (const auto eta = a.number("eta")) p.eta = *eta;
+    const auto radius = a.number("radius");
+    if (!radius) throw UsageError("missing --radius");
+    p.half_space = std::isinf(*radius);
+    p.radius_mm = p.half_space ? 10.0 : *radius;
+    const double tolerance = a.number("tolerance").value_or(1e-16);
+    require_in_range("tolerance", tolerance, 1e-16, 1e-4, "");
+    p.log10_tolerance = static_cast<float>(std::log10(tolerance));
+    p.exposure = static_cast<float>(a.number("exposure").value_or(0.0));
+    require_in_range("exposure", p.exposure, -8, 8, "stops");
+    p.log_distance = a.has("log-distance");
+    p.show_planar = a.has("planar");
+    p.backend = a.text("backend").value_or("cpu") == "opencl";
+    p.precision = a.text("precision").value_or("double") == "float";
+    p.device = static_cast<int>(a.integer("device").value_or(0));
+    const auto prefix = a.text("out");
+    if (!prefix || prefix->empty()) throw UsageError("missing --out PREFIX");
+    for (int c = 0; c < (p.rgb ? 3 : 1); ++c) {
+      const Medium m{p.sigma_s_per_mm[c], p.sigma_a_per_mm[c], p.eta};
+      validate(m);
+      validate_radius(m, p.half_space ? INFINITY : p.radius_mm);
+    }
+    std::vector<std::string> written;
+    screenshot_headless(p, 1400, 880, 3, [&](ExplorerApp& app, const Image& image) {
+      if (!app.status().error.empty()) throw std::runtime_error(app.status().error);
+      written = app.export_figure(image.rgba, image.width, image.height, *prefix);
+    });
+    for (const std::string& f : written) err << "sss-explorer export: wrote " << f << "\n";
+    return 0;
+  } catch (const UsageError& e) {
+    err << "sss-explorer export: " << e.what() << "\n";
+  } catch (const ParameterError& e) {
+    err << "sss-explorer export: " << e.what() << " (--" << e.parameter() << ")\n";
+  } catch (const std::exception& e) {
+    err << "sss-explorer export: " << e.what() << "\n";
     return 1;
   }
   return 2;
