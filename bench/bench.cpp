@@ -21,6 +21,10 @@
 #include "geometry.h"
 #include "reference_table.h"
 #include "legendre_sum.h"
+#include <imgui.h>
+
+#include "app/explorer_app.h"
+#include "headless/osmesa_context.h"
 #include "opencl_series.h"
 #include "series_summer.h"
 #include "sphere_profile.h"
@@ -309,6 +313,74 @@ std::string opencl_table(const char* self, int runs) {
   return md.str();
 }
 
+// ---- The explorer's latency ---------------------------------------------------------
+
+// Headless through OSMesa with the real worker thread: from a parameter change to the
+// first frame that shows its full-accuracy result; and the UI thread's frame time while
+// the worker is busy with a new radius every frame (as while dragging).
+std::string latency_table(int runs) {
+  std::ostringstream md;
+  const int w = 1400, h = 880;
+  std::string error;
+  auto context = sss::OsMesaContext::create(w, h, &error);
+  if (!context) return "No OSMesa context (" + error + ").\n";
+  ImGuiContext* imgui = ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.DisplaySize = ImVec2(float(w), float(h));
+  io.DeltaTime = 1.0f / 60;
+  char line[256];
+  {
+    sss::ExplorerApp app;
+    if (!app.init(context->api(), /*synchronous=*/false, &error)) return error + "\n";
+    auto frame = [&] {
+      ImGui::NewFrame();
+      app.build_ui();
+      ImGui::Render();
+      app.render(w, h);
+      context->api().Finish();
+    };
+    md << "Skin1 RGB, the window at " << w << " x " << h << " rendered headless (OSMesa, "
+       << context->renderer() << "), the compute on its worker thread; " << runs
+       << " changes each, medians.\n\n| R0 | change to updated frame (ms) | frames until then |\n|---:|---:|---:|\n";
+    for (double radius : {10.0, 1000.0}) {
+      std::vector<double> latency, frames;
+      for (int r = 0; r < runs; ++r) {
+        app.params.radius_mm = radius * (r % 2 ? 1.0 : 1.01);  // a change every run
+        const auto start = Clock::now();
+        int n = 0;
+        do {
+          frame();
+          ++n;
+        } while (!app.shown() || app.shown()->generation != app.requested_generation() ||
+                 app.shown()->preview);
+        latency.push_back(std::chrono::duration<double>(Clock::now() - start).count() * 1e3);
+        frames.push_back(n);
+      }
+      std::sort(latency.begin(), latency.end());
+      std::sort(frames.begin(), frames.end());
+      std::snprintf(line, sizeof line, "| %g mm | %.1f | %.0f |\n", radius,
+                    latency[latency.size() / 2], frames[frames.size() / 2]);
+      md << line;
+    }
+    std::vector<double> frame_ms;
+    for (int f = 0; f < 4 * runs; ++f) {
+      app.params.radius_mm = 5.0 + f;  // the worker never idles
+      const auto start = Clock::now();
+      frame();
+      frame_ms.push_back(std::chrono::duration<double>(Clock::now() - start).count() * 1e3);
+    }
+    std::sort(frame_ms.begin(), frame_ms.end());
+    std::snprintf(line, sizeof line,
+                  "\nFrame time of the UI thread while the worker recomputes every frame "
+                  "(as while dragging): median %.1f ms, 90th percentile %.1f ms.\n",
+                  frame_ms[frame_ms.size() / 2], frame_ms[frame_ms.size() * 9 / 10]);
+    md << line;
+  }
+  ImGui::DestroyContext(imgui);
+  return md.str();
+}
+
 bool replace_section(std::string& text, const std::string& name, const std::string& body) {
   const std::string begin = "<!-- " + name + ":begin -->", end = "<!-- " + name + ":end -->";
   const auto b = text.find(begin), e = text.find(end);
@@ -360,11 +432,14 @@ int main(int argc, char** argv) {
     if (!readme.empty()) return 1;
   }
   const std::string opencl_md = opencl_table(argv[0], runs);
+  const std::string latency_md = latency_table(std::max(5, runs / 2));
   std::fputs(md.str().c_str(), stdout);
   std::fputs("\n", stdout);
   std::fputs(accuracy.c_str(), stdout);
   std::fputs("\n", stdout);
   std::fputs(opencl_md.c_str(), stdout);
+  std::fputs("\n", stdout);
+  std::fputs(latency_md.c_str(), stdout);
   if (!readme.empty()) {
     std::ifstream in(readme);
     std::stringstream all;
@@ -372,7 +447,8 @@ int main(int argc, char** argv) {
     std::string text = all.str();
     if (!replace_section(text, "core-bench", md.str()) ||
         !replace_section(text, "core-accuracy", accuracy) ||
-        !replace_section(text, "opencl-bench", opencl_md)) {
+        !replace_section(text, "opencl-bench", opencl_md) ||
+        !replace_section(text, "ui-latency", latency_md)) {
       std::fprintf(stderr, "sss-bench: section markers not found in %s\n", readme.c_str());
       return 1;
     }

@@ -26,6 +26,7 @@ class ExplorerApp {
   const ui::ExplorerStatus& status() const { return status_; }
   const ComputeResult* shown() const { return shown_ ? &*shown_ : nullptr; }
   bool busy() const { return worker_ && worker_->busy(); }
+  std::uint64_t requested_generation() const { return generation_; }
   bool show_help = false;
   // Set by the panel's button; the platform reads the framebuffer back and calls
   // export_figure (the plot panel is cropped from it).
