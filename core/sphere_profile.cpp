@@ -85,7 +85,7 @@ void fill_spheres(const ProfileOptions& options, SeriesSummer& summer,
         free_space_term(p.quantities, geometry.back(), surface_point(0.0, radius)));
     series.push_back(sphere_series_coefficients(p.quantities, geometry.back(),
                                                 options.tolerance * free_at_entry.back(),
-                                                options.max_terms));
+                                                options.max_terms, options.cancel));
   }
   SeriesSumRequest request;
   for (std::size_t ch = 0; ch < series.size(); ++ch) {
@@ -93,7 +93,9 @@ void fill_spheres(const ProfileOptions& options, SeriesSummer& summer,
     request.scale.push_back(free_at_entry[ch] + series[ch].sum);
   }
   const SampleSplit split = split_samples(profiles[0].distance_mm, radius, request);
+  if (options.cancel && options.cancel->load()) throw Cancelled();
   const SeriesSumResult sums = summer.sum(request);
+  if (options.cancel && options.cancel->load()) throw Cancelled();
 
   for (std::size_t ch = 0; ch < profiles.size(); ++ch) {
     Profile& p = profiles[ch];

@@ -2,6 +2,7 @@
 // error estimate, beside the dipole variants. Reflectance per unit source power (mm^-2).
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -15,6 +16,9 @@ struct ProfileOptions {
   // angle is below tolerance × the profile's peak.
   double tolerance = 1e-16;
   std::size_t max_terms = std::size_t{1} << 26;
+  // Checked between blocks of coefficients and between channels: when set, the call
+  // throws Cancelled (sphere_series.h). Lets a newer request supersede a long one.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct Profile {

@@ -26,7 +26,8 @@ SphereGeometry sphere_geometry(const MediumQuantities& q, double radius_mm) {
 
 SeriesCoefficients sphere_series_coefficients(const MediumQuantities& q,
                                               const SphereGeometry& g,
-                                              double tolerance_abs, std::size_t max_terms) {
+                                              double tolerance_abs, std::size_t max_terms,
+                                              const std::atomic<bool>* cancel) {
   const Real k = q.sigma_tr_per_mm;
   // r' and R from R0 and the depths in long double, and the ratios as 1 − depth/R: rounded
   // to double they would move z0 and zb by an ulp of R0, i.e. by ε R0/z0 relatively.
@@ -52,6 +53,7 @@ SeriesCoefficients sphere_series_coefficients(const MediumQuantities& q,
   Real* const s_out[3] = {s_source, s_surface, s_boundary};
   const Real inv_r0 = 1 / r0;
   for (std::size_t m0 = 0; m0 < max_terms && !out.converged; m0 += kBlock) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
     const std::size_t count = std::min(kBlock, max_terms - m0);
     backward_s_block(m0, count, 3, x2, x_boundary, s_out);
     for (std::size_t i = 0; i < count; ++i) {

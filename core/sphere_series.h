@@ -3,7 +3,9 @@
 // free-space term, c_m > 0 the correction series built from bounded quantities (§5).
 #pragma once
 
+#include <atomic>
 #include <cstddef>
+#include <exception>
 #include <vector>
 
 #include "geometry.h"
@@ -37,7 +39,13 @@ struct SeriesCoefficients {
 // the Legendre rounding model's per-order term covers.
 SeriesCoefficients sphere_series_coefficients(const MediumQuantities& q,
                                               const SphereGeometry& g,
-                                              double tolerance_abs, std::size_t max_terms);
+                                              double tolerance_abs, std::size_t max_terms,
+                                              const std::atomic<bool>* cancel = nullptr);
+
+// Thrown when a computation sees its cancel flag set (a newer request superseded it).
+struct Cancelled : std::exception {
+  const char* what() const noexcept override { return "computation cancelled"; }
+};
 
 // Closed-form free-space term F(θ) = (k + 1/d)(R0 − r' cos θ) e^{−kd}/d² with
 // d² = z0² + 4 R0 r' h and R0 − r' cos θ = z0 + 2 r' h (h = sin²(θ/2)).

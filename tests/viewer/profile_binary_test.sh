@@ -26,4 +26,14 @@ err=$(cat /tmp/sss_err.$$); rm -f /tmp/sss_err.$$
 grep -q 'no OpenCL platform.*falling back to the CPU path' <<<"$err" || fail "fallback said: $err"
 grep -q '^distance_mm,exact,dipole' <<<"$out" || fail "fallback printed no CSV"
 "$bin" frobnicate >/dev/null 2>&1 && fail "unknown command accepted"
-echo "profile binary: 5 passed, 0 failed"
+# render and screenshot with no display at all (OSMesa).
+tmp=$(mktemp -d)
+env -u DISPLAY -u WAYLAND_DISPLAY "$bin" render --material Skin1 --radius 10 --width 64 \
+  --height 64 --out "$tmp/r.png" 2>/dev/null || fail "render without DISPLAY exited $?"
+env -u DISPLAY -u WAYLAND_DISPLAY "$bin" screenshot --material Skin1 --radius 10 --width 640 \
+  --height 400 --out "$tmp/s.png" 2>/dev/null || fail "screenshot without DISPLAY exited $?"
+[ -s "$tmp/r.png" ] && [ -s "$tmp/s.png" ] || fail "render/screenshot wrote no file"
+(cd "$tmp" && env -u DISPLAY -u WAYLAND_DISPLAY "$bin" 2>err.txt) || fail "main job exited $?"
+grep -q 'wrote sss-explorer-screenshot.png' "$tmp/err.txt" || fail "main job did not say where"
+rm -rf "$tmp"
+echo "profile binary: 7 passed, 0 failed"

@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 #include <imgui.h>
 
+#include <chrono>
 #include <fstream>
+#include <thread>
 #include <sstream>
 
 #include "app/explorer_app.h"
@@ -128,4 +130,28 @@ TEST_CASE("the figure export writes PNG, CSV and JSON, and its command regenerat
   std::ostringstream out2, err2;
   REQUIRE(cli::run(args, out2, err2) == 0);
   CHECK(data_rows(read_text(prefix + ".csv")) == data_rows(csv));
+}
+
+TEST_CASE("a newer request cancels a long computation (latest wins)", "[viewer][ui][worker]") {
+  ComputeWorker worker;
+  ComputeRequest slow;  // the domain's corner: 1.7e7 terms, seconds of work
+  slow.params.rgb = false;
+  slow.params.sigma_s_per_mm = {100, 100, 100};
+  slow.params.sigma_a_per_mm = {0, 0, 0};
+  slow.params.eta = 1.0;
+  slow.params.radius_mm = 1e4;
+  slow.generation = 1;
+  ComputeRequest quick;
+  quick.generation = 2;
+  worker.submit(slow);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // let it start
+  worker.submit(quick);
+  std::optional<ComputeResult> got;
+  while (!got) {
+    got = worker.take();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  // Without cancellation the slow result (generation 1) would finish first and be taken.
+  CHECK(got->generation == 2);
+  CHECK(got->error.empty());
 }

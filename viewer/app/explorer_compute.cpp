@@ -50,7 +50,7 @@ std::vector<double> plot_distances(const std::vector<Medium>& media, double radi
 
 }  // namespace
 
-ComputeResult compute_explorer(const ComputeRequest& request) {
+ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<bool>* cancel) {
   const auto start = std::chrono::steady_clock::now();
   ComputeResult r;
   r.generation = request.generation;
@@ -61,6 +61,7 @@ ComputeResult compute_explorer(const ComputeRequest& request) {
     const double radius = p.half_space ? INFINITY : p.radius_mm;
     for (const Medium& m : media) validate_radius(m, radius);
     ProfileOptions options;
+    options.cancel = cancel;
     options.tolerance = request.preview ? std::max(1e-8, std::pow(10.0, p.log10_tolerance))
                                         : std::pow(10.0, p.log10_tolerance);
     std::unique_ptr<SeriesSummer> summer;
@@ -120,6 +121,8 @@ ComputeResult compute_explorer(const ComputeRequest& request) {
                     unresolved_from);
       r.summary += text;
     }
+  } catch (const Cancelled&) {
+    throw;
   } catch (const std::exception& e) {
     r.error = e.what();
   }
@@ -141,6 +144,7 @@ void ComputeWorker::submit(ComputeRequest request) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     pending_ = std::move(request);
+    if (working_) cancel_ = true;
   }
   wake_.notify_all();
 }
@@ -165,12 +169,17 @@ void ComputeWorker::run() {
     ComputeRequest request = std::move(*pending_);
     pending_.reset();
     working_ = true;
+    cancel_ = false;
     lock.unlock();
-    ComputeResult result = compute_explorer(request);
+    std::optional<ComputeResult> result;
+    try {
+      result = compute_explorer(request, &cancel_);
+    } catch (const Cancelled&) {  // superseded: the newer request is already pending
+    }
     lock.lock();
     working_ = false;
     // Newer than what is waiting to be shown: replace it (latest wins).
-    if (!done_ || done_->generation < result.generation) done_ = std::move(result);
+    if (result && (!done_ || done_->generation < result->generation)) done_ = std::move(result);
   }
 }
 

@@ -2,6 +2,7 @@
 // table, computed off the UI thread by a latest-request-wins worker.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -34,14 +35,17 @@ struct ComputeResult {
   std::string summary;
 };
 
-// Synchronous: what the worker runs, and what the headless paths call directly.
-ComputeResult compute_explorer(const ComputeRequest& request);
+// Synchronous: what the worker runs, and what the headless paths call directly. Throws
+// Cancelled when `cancel` becomes true.
+ComputeResult compute_explorer(const ComputeRequest& request,
+                               const std::atomic<bool>* cancel = nullptr);
 
 class ComputeWorker {
  public:
   ComputeWorker();
   ~ComputeWorker();
-  // Replaces any request not yet started: only the latest one is computed next.
+  // Replaces any request not yet started, and cancels the one in progress: only the
+  // latest one is computed.
   void submit(ComputeRequest request);
   // The newest finished result, once.
   std::optional<ComputeResult> take();
@@ -54,6 +58,7 @@ class ComputeWorker {
   std::optional<ComputeRequest> pending_;
   std::optional<ComputeResult> done_;
   bool working_ = false, stop_ = false;
+  std::atomic<bool> cancel_{false};  // set when a newer request arrives mid-computation
   std::thread thread_;
 };
 
