@@ -24,6 +24,7 @@ target_link_libraries(sss_viewer PUBLIC sss_core sss_kernels sss_ui PkgConfig::O
 
 add_library(sss_cli STATIC
   cli/arguments.cpp
+  cli/command_support.cpp
   cli/main_command.cpp
   cli/profile_command.cpp
   cli/render_command.cpp

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "arguments.h"
+#include "command_support.h"
 #include "commands.h"
 #include "materials.h"
 #include "opencl_series.h"
@@ -221,18 +222,7 @@ int run_profile(const std::vector<std::string>& args, std::ostream& out, std::os
       return 0;
     }
     const ResolvedProfile r = resolve(a);
-    std::unique_ptr<SeriesSummer> summer;
-    if (r.backend == "opencl") {
-      OpenClOptions o;
-      o.device = r.device;
-      o.precision = r.precision;
-      o.log = &err;
-      std::string why;
-      summer = make_opencl_summer(o, &why);
-      if (!summer)
-        err << "sss-explorer profile: OpenCL unavailable: " << why
-            << "; falling back to the CPU path (double)\n";
-    }
+    const auto summer = choose_summer("profile", r.backend, r.precision, r.device, err);
     const Profile p =
         sphere_profiles({r.medium}, r.radius_mm, r.distances, r.options, summer.get()).front();
     if (!p.converged) {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "arguments.h"
+#include "command_support.h"
 #include "commands.h"
 #include "app/headless_screenshot.h"
 #include "headless/headless_render.h"
@@ -151,7 +152,7 @@ const std::vector<std::string> kSceneOptions = {"material", "sigma-s", "sigma-a"
 }  // namespace
 
 int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  try {
+  return guarded("screenshot", err, [&] {
     const Arguments a(args, kSceneOptions, {"help"});
     if (a.has("help")) {
       out << kScreenshotHelp;
@@ -181,15 +182,7 @@ int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std:
         << image.height << ", the explorer window, " << sc.what << ", R0 = "
         << format_number(sc.radius) << " mm; GL: " << image.renderer << ")\n";
     return 0;
-  } catch (const UsageError& e) {
-    err << "sss-explorer screenshot: " << e.what() << "\n";
-  } catch (const ParameterError& e) {
-    err << "sss-explorer screenshot: " << e.what() << " (--" << e.parameter() << ")\n";
-  } catch (const std::exception& e) {
-    err << "sss-explorer screenshot: " << e.what() << "\n";
-    return 1;
-  }
-  return 2;
+  });
 }
 
 const char* const kExportHelp = R"(NAME
@@ -211,7 +204,7 @@ DESCRIPTION
 )";
 
 int run_export(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  try {
+  return guarded("export", err, [&] {
     const Arguments a(args,
                       {"material", "sigma-s", "sigma-a", "eta", "radius", "tolerance",
                        "exposure", "backend", "precision", "device", "out"},
@@ -271,68 +264,35 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     });
     for (const std::string& f : written) err << "sss-explorer export: wrote " << f << "\n";
     return 0;
-  } catch (const UsageError& e) {
-    err << "sss-explorer export: " << e.what() << "\n";
-  } catch (const ParameterError& e) {
-    err << "sss-explorer export: " << e.what() << " (--" << e.parameter() << ")\n";
-  } catch (const std::exception& e) {
-    err << "sss-explorer export: " << e.what() << "\n";
-    return 1;
-  }
-  return 2;
+  });
 }
 
 int run_render(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  try {
+  return guarded("render", err, [&] {
     const Arguments a(args, kSceneOptions, {"help"});
     if (a.has("help")) {
       out << kRenderHelp;
       return 0;
     }
     const Scene sc = resolve_scene(a);
-    std::unique_ptr<SeriesSummer> summer;
-    if (sc.backend == "opencl") {
-      OpenClOptions o;
-      o.precision = sc.precision;
-      o.device = sc.device;
-      o.log = &err;
-      std::string why;
-      summer = make_opencl_summer(o, &why);
-      if (!summer)
-        err << "sss-explorer render: OpenCL unavailable: " << why
-            << "; falling back to the CPU path (double)\n";
-    }
-    const std::vector<Medium>& rgb = sc.rgb;
-    const double exposure = sc.exposure;
-    const auto radius = std::optional<double>(sc.radius);
-    const auto width = std::optional<long long>(sc.width), height = std::optional<long long>(sc.height);
-    const auto path = std::optional<std::string>(sc.path);
-    const std::string& what = sc.what;
-    const double radius_px = 0.46 * static_cast<double>(std::min(*width, *height));
+    const auto summer = choose_summer("render", sc.backend, sc.precision, sc.device, err);
+    const double radius_px = 0.46 * static_cast<double>(std::min(sc.width, sc.height));
     const SphereTable table =
-        make_sphere_table(rgb, *radius, table_samples_for(radius_px), {}, summer.get());
-    const Image image = render_sphere_headless(table, static_cast<int>(*width),
-                                               static_cast<int>(*height),
-                                               static_cast<float>(exposure));
-    if (!write_png(*path, image.width, image.height, image.rgba)) {
-      err << "sss-explorer render: cannot write " << *path << "\n";
+        make_sphere_table(sc.rgb, sc.radius, table_samples_for(radius_px), {}, summer.get());
+    const Image image = render_sphere_headless(table, static_cast<int>(sc.width),
+                                               static_cast<int>(sc.height),
+                                               static_cast<float>(sc.exposure));
+    if (!write_png(sc.path, image.width, image.height, image.rgba)) {
+      err << "sss-explorer render: cannot write " << sc.path << "\n";
       return 1;
     }
-    err << "sss-explorer render: wrote " << *path << " (" << image.width << "x" << image.height
-        << ", " << what << ", R0 = " << format_number(*radius) << " mm; left exact, right "
+    err << "sss-explorer render: wrote " << sc.path << " (" << image.width << "x" << image.height
+        << ", " << sc.what << ", R0 = " << format_number(sc.radius) << " mm; left exact, right "
         << "dipole; " << table.samples << " table samples, " << table.terms
         << " series terms, " << table.below_error << " exact samples below their error bound;"
         << " GL: " << image.renderer << ")\n";
     return 0;
-  } catch (const UsageError& e) {
-    err << "sss-explorer render: " << e.what() << "\n";
-  } catch (const ParameterError& e) {
-    err << "sss-explorer render: " << e.what() << " (--" << e.parameter() << ")\n";
-  } catch (const std::exception& e) {
-    err << "sss-explorer render: " << e.what() << "\n";
-    return 1;
-  }
-  return 2;
+  });
 }
 
 }  // namespace sss::cli

@@ -1,0 +1,24 @@
+// What the commands share: the OpenCL-or-CPU choice with its fallback message, and the
+// mapping of exceptions to messages and exit codes (2 bad input, 1 failed computation).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include "series_summer.h"
+
+namespace sss::cli {
+
+// Null for the CPU; for "opencl" the device's summer, or null after saying on `err` why
+// the CPU path runs instead. Build options and logs go to `err`.
+std::unique_ptr<SeriesSummer> choose_summer(const std::string& command, const std::string& backend,
+                                            const std::string& precision, int device,
+                                            std::ostream& err);
+
+// Runs `body`; a UsageError or ParameterError becomes "sss-explorer COMMAND: message" and
+// status 2, any other exception status 1.
+int guarded(const std::string& command, std::ostream& err, const std::function<int()>& body);
+
+}  // namespace sss::cli
