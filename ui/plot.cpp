@@ -134,7 +134,12 @@ void draw_plot(const char* id, const std::vector<PlotSeries>& series, PlotView& 
   float ly = p0.y + 6;
   for (const PlotSeries& s : series) {
     const float lx = p1.x - 170;
-    draw->AddLine(ImVec2(lx, ly + 7), ImVec2(lx + 22, ly + 7), s.colour, 2.0f);
+    if (s.dashed) {
+      for (int d = 0; d < 3; ++d)
+        draw->AddLine(ImVec2(lx + 8.0f * d, ly + 7), ImVec2(lx + 8.0f * d + 5, ly + 7), s.colour, 2.0f);
+    } else {
+      draw->AddLine(ImVec2(lx, ly + 7), ImVec2(lx + 22, ly + 7), s.colour, 2.0f);
+    }
     draw->AddText(ImVec2(lx + 28, ly), text, s.label.c_str());
     ly += 16;
   }
