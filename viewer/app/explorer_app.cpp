@@ -18,7 +18,6 @@ bool ExplorerApp::init(const gl::Api& api, bool synchronous, std::string* error)
   api_ = &api;
   if (!sphere_.init(api, error) || !imgui_.init(api, error)) return false;
   if (!synchronous) worker_ = std::make_unique<ComputeWorker>();
-  opencl_devices_ = static_cast<int>(opencl_devices().size());
   reflectance_view_.y_decades = 8;
   ratio_view_.log_y = false;
   return true;
@@ -75,7 +74,10 @@ void ExplorerApp::build_ui() {
   ImGui::SetNextWindowSize(ImVec2(left, h - sphere_side));
   ImGui::Begin("Controls", nullptr, fixed);
   ImGui::PushItemWidth(-150);
-  const ui::ControlsResult c = ui::draw_controls(params, status_, opencl_devices_);
+  // OpenCL is touched only once the user picks it: a CPU session never loads an ICD.
+  if (params.backend == 1 && opencl_devices_ < 0)
+    opencl_devices_ = static_cast<int>(opencl_devices().size());
+  const ui::ControlsResult c = ui::draw_controls(params, status_, std::max(0, opencl_devices_));
   ImGui::PopItemWidth();
   ImGui::TextDisabled("F1: help");
   ImGui::End();

@@ -51,7 +51,7 @@ class ExplorerApp {
   std::uint64_t generation_ = 0;
   ui::ExplorerParams requested_;
   bool was_dragging_ = false, first_ = true, uploaded_ = false;
-  int opencl_devices_ = 0;
+  int opencl_devices_ = -1;  // not yet enumerated
   float sphere_rect_[4] = {0, 0, 0, 0};  // x, y, w, h in ImGui pixels
   float plot_rect_[4] = {0, 0, 0, 0};
 };
