@@ -1,5 +1,6 @@
 #include "medium.h"
 
+#include <cfloat>
 #include <cmath>
 
 #include "parameter_error.h"
@@ -36,7 +37,8 @@ double min_radius_mm(const Medium& m) {
 void validate_radius(const Medium& m, double radius_mm) {
   if (radius_mm == INFINITY) return;
   const double lo = min_radius_mm(m);
-  if (radius_mm >= lo && radius_mm <= Domain::kRadiusMax) return;
+  // 1.01 z0 written as 1.01·(1/σt') or 1.01/σt' differs in the last bit: accept either.
+  if (radius_mm >= lo * (1 - 4 * DBL_EPSILON) && radius_mm <= Domain::kRadiusMax) return;
   throw ParameterError("radius", radius_mm,
                        "[" + format_number(lo) + ", " + format_number(Domain::kRadiusMax) +
                            " mm] (from 1.01 z0, z0 = 1/(sigma_s + sigma_a) = " +

@@ -11,6 +11,7 @@ add_executable(sss-tests
   core/test_series_bound.cpp
   core/test_sphere_reference.cpp
   core/test_kelvin_closed_form.cpp
+  core/test_domain_grid.cpp
   viewer/test_profile_command.cpp
   viewer/test_render.cpp
   viewer/test_explorer_ui.cpp
