@@ -17,6 +17,7 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
     for (int i = 0; i < static_cast<int>(materials.size()); ++i) {
       if (ImGui::Selectable(materials[i].name, p.material == i)) {
         p.material = i;
+        p.linked = false;  // a preset's channels differ
         p.sigma_s_per_mm = materials[i].sigma_s_per_mm;
         p.sigma_a_per_mm = materials[i].sigma_a_per_mm;
         p.eta = materials[i].eta;
@@ -26,7 +27,14 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
   }
   ImGui::Checkbox("RGB", &p.rgb);
   ImGui::SameLine();
-  ImGui::Checkbox("Link channels", &p.linked);
+  if (ImGui::Checkbox("Link channels", &p.linked) && p.linked) {
+    // Linking makes the channels one: all take the red channel's values.
+    if (p.sigma_s_per_mm != std::array<double, 3>{p.sigma_s_per_mm[0], p.sigma_s_per_mm[0], p.sigma_s_per_mm[0]} ||
+        p.sigma_a_per_mm != std::array<double, 3>{p.sigma_a_per_mm[0], p.sigma_a_per_mm[0], p.sigma_a_per_mm[0]})
+      p.material = -1;
+    p.sigma_s_per_mm.fill(p.sigma_s_per_mm[0]);
+    p.sigma_a_per_mm.fill(p.sigma_a_per_mm[0]);
+  }
   const ImGuiSliderFlags log = ImGuiSliderFlags_Logarithmic;
   auto slider = [](const char* label, double* v, double lo, double hi, const char* format,
                    ImGuiSliderFlags flags) {
@@ -48,7 +56,7 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
   }
   if (coefficient_edit) {
     p.material = -1;
-    if (channels == 1) {  // linked: one slider sets every channel
+    if (p.linked) {  // one slider sets every channel (mono uses only the first)
       p.sigma_s_per_mm = {p.sigma_s_per_mm[0], p.sigma_s_per_mm[0], p.sigma_s_per_mm[0]};
       p.sigma_a_per_mm = {p.sigma_a_per_mm[0], p.sigma_a_per_mm[0], p.sigma_a_per_mm[0]};
     }

@@ -11,4 +11,10 @@ bool ExplorerParams::operator==(const ExplorerParams& o) const {
          show_planar == o.show_planar && log_distance == o.log_distance;
 }
 
+bool ExplorerParams::same_computation(const ExplorerParams& o) const {
+  ExplorerParams a = *this;
+  a.exposure = o.exposure;
+  return a == o;
+}
+
 }  // namespace sss::ui

@@ -27,6 +27,8 @@ struct ExplorerParams {
 
   bool operator==(const ExplorerParams& o) const;
   bool operator!=(const ExplorerParams& o) const { return !(*this == o); }
+  // Whether a change from `o` needs a new computation (the exposure is only a uniform).
+  bool same_computation(const ExplorerParams& o) const;
 };
 
 // One curve of the plot: y against x, drawn in `colour` (ImGui packed ABGR).

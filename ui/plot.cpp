@@ -81,7 +81,8 @@ void draw_plot(const char* id, const std::vector<PlotSeries>& series, PlotView& 
   if (view.auto_fit) fit_view(series, view);
   ImGui::PushID(id);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
-  const float left = 62, bottom = 36, top = 22, right = 10;
+  const float scale = ImGui::GetFontSize() / 13.0f;  // margins follow the font (HiDPI)
+  const float left = 62 * scale, bottom = 36 * scale, top = 22 * scale, right = 10 * scale;
   const ImVec2 p0(origin.x + left, origin.y + top);
   const ImVec2 p1(origin.x + width - right, origin.y + height - bottom);
   ImGui::InvisibleButton("canvas", ImVec2(width, height));
@@ -108,7 +109,8 @@ void draw_plot(const char* id, const std::vector<PlotSeries>& series, PlotView& 
     const std::string label = tick_label(t, view.log_y);
     draw->AddText(ImVec2(p0.x - 6 - ImGui::CalcTextSize(label.c_str()).x, y - 7), text, label.c_str());
   }
-  draw->AddText(ImVec2((p0.x + p1.x) / 2 - ImGui::CalcTextSize(x_label).x / 2, p1.y + 18), text, x_label);
+  draw->AddText(ImVec2((p0.x + p1.x) / 2 - ImGui::CalcTextSize(x_label).x / 2,
+                       p1.y + 4 + ImGui::GetTextLineHeight()), text, x_label);
   draw->AddText(ImVec2(origin.x + 2, origin.y), text, y_label);
 
   draw->PushClipRect(p0, p1, true);
@@ -133,7 +135,7 @@ void draw_plot(const char* id, const std::vector<PlotSeries>& series, PlotView& 
   // Legend, top right.
   float ly = p0.y + 6;
   for (const PlotSeries& s : series) {
-    const float lx = p1.x - 170;
+    const float lx = p1.x - 170 * scale;
     if (s.dashed) {
       for (int d = 0; d < 3; ++d)
         draw->AddLine(ImVec2(lx + 8.0f * d, ly + 7), ImVec2(lx + 8.0f * d + 5, ly + 7), s.colour, 2.0f);
@@ -141,7 +143,7 @@ void draw_plot(const char* id, const std::vector<PlotSeries>& series, PlotView& 
       draw->AddLine(ImVec2(lx, ly + 7), ImVec2(lx + 22, ly + 7), s.colour, 2.0f);
     }
     draw->AddText(ImVec2(lx + 28, ly), text, s.label.c_str());
-    ly += 16;
+    ly += ImGui::GetTextLineHeight() + 3;
   }
 
   if (hovered) {

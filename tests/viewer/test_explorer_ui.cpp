@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <thread>
 #include <sstream>
@@ -63,14 +65,23 @@ double mean_abs_difference(const std::vector<unsigned char>& a, const std::vecto
 
 TEST_CASE("changing the radius changes the curves and the sphere", "[viewer][ui]") {
   Harness t;
+  // The exact/dipole ratio at one distance, s = 5 mm, read off the shown curve.
+  auto ratio_at_5mm = [&] {
+    const ui::PlotSeries& r = t.app.shown()->ratio[0];
+    const auto it = std::lower_bound(r.x.begin(), r.x.end(), 5.0);
+    REQUIRE(it != r.x.end());
+    const std::size_t i = std::size_t(it - r.x.begin());
+    const double f = (5.0 - r.x[i - 1]) / (r.x[i] - r.x[i - 1]);
+    return r.y[i - 1] + f * (r.y[i] - r.y[i - 1]);
+  };
   const auto before = t.frames(3);
   REQUIRE(t.app.shown());
-  const double ratio_before = t.app.shown()->ratio[0].y[100];
+  const double ratio_before = ratio_at_5mm();
   t.app.params.radius_mm = 3.0;
   const auto after = t.frames(3);
   REQUIRE(t.app.shown());
-  const double ratio_after = t.app.shown()->ratio[0].y[100];
-  CHECK(ratio_after != Approx(ratio_before).epsilon(1e-3));
+  const double ratio_after = ratio_at_5mm();
+  CHECK(ratio_after > ratio_before * 1.1);  // a smaller sphere lifts the exact curve
   // The sphere panel (bottom left) and the plot panel (right) both repaint.
   CHECK(mean_abs_difference(before, after, t.w, 10, t.h - 250, 280, t.h - 10) > 1.0);
   CHECK(mean_abs_difference(before, after, t.w, 320, 40, t.w - 20, 300) > 0.5);
@@ -112,7 +123,9 @@ TEST_CASE("the figure export writes PNG, CSV and JSON, and its command regenerat
           "[viewer][ui][export]") {
   const std::string prefix = std::string(SSS_TEST_OUTPUT_DIR) + "/figure";
   std::ostringstream out, err;
-  REQUIRE(cli::run({"export", "--material", "Potato", "--radius", "5", "--out", prefix}, out, err) == 0);
+  REQUIRE(cli::run({"export", "--material", "Potato", "--radius", "5", "--width", "1000",
+                    "--height", "700", "--out", prefix},
+                   out, err) == 0);
   int w = 0, h = 0;
   CHECK(!read_png(prefix + ".png", w, h).empty());
   CHECK(w > 200);
@@ -127,9 +140,30 @@ TEST_CASE("the figure export writes PNG, CSV and JSON, and its command regenerat
   std::vector<std::string> args;
   std::istringstream words(command);
   for (std::string word; words >> word;) args.push_back(word);
+  for (const char* ext : {".png", ".csv", ".json"}) std::remove((prefix + ext).c_str());
   std::ostringstream out2, err2;
   REQUIRE(cli::run(args, out2, err2) == 0);
-  CHECK(data_rows(read_text(prefix + ".csv")) == data_rows(csv));
+  CHECK(read_text(prefix + ".csv") == csv);  // header and rows alike
+  CHECK(read_text(prefix + ".json") == json);
+  int w2 = 0, h2 = 0;
+  CHECK(read_png(prefix + ".png", w2, h2).size() == std::size_t(w) * h * 4);
+}
+
+TEST_CASE("an export with non-default settings regenerates from its own command",
+          "[viewer][ui][export]") {
+  const std::string prefix = std::string(SSS_TEST_OUTPUT_DIR) + "/figure mono";  // a space
+  std::ostringstream out, err;
+  REQUIRE(cli::run({"export", "--sigma-s", "2", "--sigma-a", "0.05", "--eta", "1.4", "--radius",
+                    "7", "--tolerance", "1e-12", "--exposure", "1", "--log-distance", "--planar",
+                    "--out", prefix},
+                   out, err) == 0);
+  const std::string csv = read_text(prefix + ".csv");
+  CHECK_THAT(csv, Catch::Contains("channel mono: sigma_s=2 mm^-1, sigma_a=0.05 mm^-1, eta=1.4") &&
+                      Catch::Contains("tolerance 1e-12"));
+  CHECK(data_rows(csv).rfind("distance_mm,exact_mono,", 0) == 0);
+  const std::string json = read_text(prefix + ".json");
+  CHECK_THAT(json, Catch::Contains("--log-distance --planar") &&
+                       Catch::Contains("--out '" + prefix + "'"));
 }
 
 TEST_CASE("a newer request cancels a long computation (latest wins)", "[viewer][ui][worker]") {
@@ -144,7 +178,8 @@ TEST_CASE("a newer request cancels a long computation (latest wins)", "[viewer][
   ComputeRequest quick;
   quick.generation = 2;
   worker.submit(slow);
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // let it start
+  while (!worker.busy()) std::this_thread::yield();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // well inside the slow job
   worker.submit(quick);
   std::optional<ComputeResult> got;
   while (!got) {

@@ -28,7 +28,8 @@ void ExplorerApp::request(bool preview) {
   r.params = params;
   r.preview = preview;
   r.generation = ++generation_;
-  r.table_samples = table_samples_for(std::max(64.0f, sphere_rect_[2] * 0.46f));
+  const float fb_scale = ImGui::GetIO().DisplayFramebufferScale.x;
+  r.table_samples = table_samples_for(std::max(64.0f, sphere_rect_[2] * fb_scale * 0.46f));
   requested_ = params;
   status_.computing = true;
   if (worker_) {
@@ -65,7 +66,8 @@ void ExplorerApp::build_ui() {
       params.exposure = std::max(-8.0f, params.exposure - 0.5f);
   }
   const float w = io.DisplaySize.x, h = io.DisplaySize.y;
-  const float left = std::clamp(w * 0.32f, 300.0f, 460.0f);
+  const float ui_scale = ImGui::GetFontSize() / 13.0f;  // 13 px: ImGui's default font
+  const float left = std::clamp(w * 0.32f, 300.0f * ui_scale, 460.0f * ui_scale);
   const float sphere_side = std::min(left, h * 0.5f);
   const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
                                  ImGuiWindowFlags_NoCollapse;
@@ -103,11 +105,18 @@ void ExplorerApp::build_ui() {
   const float plot_w = ImGui::GetContentRegionAvail().x;
   const float plot_h = ImGui::GetContentRegionAvail().y - 2 * ImGui::GetTextLineHeightWithSpacing();
   static const std::vector<ui::PlotSeries> none;
+  if (reflectance_view_.log_x != params.log_distance)  // a zoom may not survive the change
+    reflectance_view_.auto_fit = ratio_view_.auto_fit = true;
   reflectance_view_.log_x = ratio_view_.log_x = params.log_distance;
   ui::draw_plot("reflectance", shown_ ? shown_->reflectance : none, reflectance_view_, plot_w,
                 plot_h * 0.62f, "geodesic distance s (mm)", "R (mm^-2, per unit power)");
   ui::draw_plot("ratio", shown_ ? shown_->ratio : none, ratio_view_, plot_w, plot_h * 0.38f,
                 "geodesic distance s (mm)", "exact / dipole");
+  if (!status_.error.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
+    ImGui::TextWrapped("%s (showing the last good result)", status_.error.c_str());
+    ImGui::PopStyleColor();
+  }
   ImGui::TextWrapped("%s%s", status_.computing ? "[computing] " : "", status_.summary.c_str());
   ImGui::End();
 
@@ -123,9 +132,11 @@ void ExplorerApp::build_ui() {
     ImGui::End();
   }
 
-  if (first_ || c.changed || (was_dragging_ && !c.dragging) || params != requested_) {
-    const bool preview = c.dragging;
-    if (first_ || params != requested_ || !preview) request(preview);
+  // Recompute for a change that needs it (not the exposure), and at the end of a drag
+  // for the full-accuracy result.
+  const bool changed = !params.same_computation(requested_);
+  if (first_ || changed || (was_dragging_ && !c.dragging)) {
+    request(c.dragging);
     first_ = false;
   }
   was_dragging_ = c.dragging;
@@ -136,6 +147,11 @@ std::vector<std::string> ExplorerApp::export_figure(const std::vector<unsigned c
                                                     int width, int height,
                                                     const std::string& prefix) {
   if (!shown_) throw std::runtime_error("nothing computed yet to export");
+  if (!status_.error.empty())
+    throw std::runtime_error("the parameters are invalid (" + status_.error +
+                             "); fix them before exporting");
+  if (shown_->preview || busy() || !shown_->params.same_computation(params))
+    throw std::runtime_error("the full-accuracy result for these parameters is not ready yet");
   const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
   const int x0 = std::clamp(int(plot_rect_[0] * scale.x), 0, width);
   const int y0 = std::clamp(int(plot_rect_[1] * scale.y), 0, height);
@@ -146,7 +162,7 @@ std::vector<std::string> ExplorerApp::export_figure(const std::vector<unsigned c
     std::copy(&rgba[(static_cast<std::size_t>(y) * width + x0) * 4],
               &rgba[(static_cast<std::size_t>(y) * width + x1) * 4],
               &crop[static_cast<std::size_t>(y - y0) * (x1 - x0) * 4]);
-  return write_figure(params, *shown_, crop, x1 - x0, y1 - y0, prefix);
+  return write_figure(shown_->params, *shown_, crop, x1 - x0, y1 - y0, prefix, width, height);
 }
 
 void ExplorerApp::render(int fb_width, int fb_height) {

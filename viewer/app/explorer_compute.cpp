@@ -54,6 +54,7 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
   const auto start = std::chrono::steady_clock::now();
   ComputeResult r;
   r.generation = request.generation;
+  r.params = request.params;
   r.preview = request.preview;
   const ui::ExplorerParams& p = request.params;
   try {
@@ -89,13 +90,14 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
         if (!ok) unresolved_from = std::min(unresolved_from, s[i]);
         exact.y.push_back(ok ? pr.exact[i] : NAN);
         ratio.y.push_back(ok ? pr.exact[i] / pr.dipole[i] : NAN);
-        if (ok) worst_error = std::max(worst_error, pr.exact_error[i] / pr.exact[i]);
+        if (ok) worst_error = std::max(worst_error, pr.exact_error[i] / pr.peak);
       }
       r.reflectance.push_back(std::move(exact));
       r.reflectance.push_back(std::move(dipole));
       if (p.show_planar)
-        r.reflectance.push_back(
-            {std::string("planar ") + name, IM_COL32(150, 150, 150, 255), true, s, pr.planar_dipole});
+        r.reflectance.push_back({std::string("planar ") + name,
+                                 (colour(int(c), p.rgb) & 0x00ffffffu) | 0x90000000u, true, s,
+                                 pr.planar_dipole});
       r.ratio.push_back(std::move(ratio));
     }
     r.profiles = profiles;
@@ -107,10 +109,11 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
                                                              : request.table_samples,
                                   options, summer.get());
     }
+    const std::size_t table_below = r.has_sphere ? r.table.below_error : 0;
     r.milliseconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * 1e3;
     char text[512];
-    std::snprintf(text, sizeof text, "%s %.1f ms, %zu terms, %s%s%s; error estimate <= %.1e relative",
+    std::snprintf(text, sizeof text, "%s %.1f ms, %zu terms, %s%s%s; error estimate <= %.1e of the peak",
                   request.preview ? "preview" : "full", r.milliseconds, terms,
                   profiles.empty() ? "" : profiles[0].summed_on.c_str(),
                   fallback.empty() ? "" : " (OpenCL unavailable: ",
@@ -119,6 +122,11 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
     if (std::isfinite(unresolved_from)) {
       std::snprintf(text, sizeof text, "; exact below its error bound from s = %.3g mm (not drawn)",
                     unresolved_from);
+      r.summary += text;
+    }
+    if (table_below) {
+      std::snprintf(text, sizeof text, "; sphere: %zu of %zu exact samples below their error bound, drawn black",
+                    table_below, 3 * r.table.samples);
       r.summary += text;
     }
   } catch (const Cancelled&) {
@@ -135,6 +143,7 @@ ComputeWorker::~ComputeWorker() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
+    cancel_ = true;  // do not wait out a long computation on close
   }
   wake_.notify_all();
   thread_.join();
@@ -143,8 +152,8 @@ ComputeWorker::~ComputeWorker() {
 void ComputeWorker::submit(ComputeRequest request) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (working_ && !(working_preview_ && request.preview)) cancel_ = true;
     pending_ = std::move(request);
-    if (working_) cancel_ = true;
   }
   wake_.notify_all();
 }
@@ -169,6 +178,7 @@ void ComputeWorker::run() {
     ComputeRequest request = std::move(*pending_);
     pending_.reset();
     working_ = true;
+    working_preview_ = request.preview;
     cancel_ = false;
     lock.unlock();
     std::optional<ComputeResult> result;

@@ -25,6 +25,7 @@ struct ComputeRequest {
 
 struct ComputeResult {
   std::uint64_t generation = 0;
+  ui::ExplorerParams params;       // what this was computed from (exports use these)
   bool preview = false;
   std::string error;               // non-empty: nothing else is valid
   std::vector<ui::PlotSeries> reflectance, ratio;
@@ -44,8 +45,8 @@ class ComputeWorker {
  public:
   ComputeWorker();
   ~ComputeWorker();
-  // Replaces any request not yet started, and cancels the one in progress: only the
-  // latest one is computed.
+  // Replaces any request not yet started, and cancels the one in progress unless both
+  // are previews (then the running preview finishes, so dragging keeps showing results).
   void submit(ComputeRequest request);
   // The newest finished result, once.
   std::optional<ComputeResult> take();
@@ -57,7 +58,7 @@ class ComputeWorker {
   std::condition_variable wake_;
   std::optional<ComputeRequest> pending_;
   std::optional<ComputeResult> done_;
-  bool working_ = false, stop_ = false;
+  bool working_ = false, working_preview_ = false, stop_ = false;
   std::atomic<bool> cancel_{false};  // set when a newer request arrives mid-computation
   std::thread thread_;
 };

@@ -25,10 +25,39 @@ std::string list(const std::array<double, 3>& v, bool rgb) {
 
 }  // namespace
 
-std::string figure_command(const ui::ExplorerParams& p, const std::string& prefix) {
-  std::string c = "sss-explorer export --sigma-s " + list(p.sigma_s_per_mm, p.rgb) +
-                  " --sigma-a " + list(p.sigma_a_per_mm, p.rgb) + " --eta " +
-                  format_number(p.eta) + " --radius " +
+// One shell word: as it is when plain, else in single quotes.
+std::string shell_quote(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                              "0123456789-_=.,+/:") == std::string::npos)
+    return word;
+  std::string out = "'";
+  for (char ch : word) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (char ch : text) {
+    if (ch == '"' || ch == '\\') out += '\\', out += ch;
+    else if (ch == '\n') out += "\\n";
+    else if (static_cast<unsigned char>(ch) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", ch);
+      out += b;
+    } else out += ch;
+  }
+  return out + "\"";
+}
+
+std::string figure_command(const ui::ExplorerParams& p, const std::string& prefix,
+                           int window_width, int window_height) {
+  const bool preset = p.material >= 0 && p.rgb;  // the preset's values, untouched
+  std::string c = preset ? std::string("sss-explorer export --material ") +
+                               jensen_materials()[p.material].name
+                         : "sss-explorer export --sigma-s " + list(p.sigma_s_per_mm, p.rgb) +
+                               " --sigma-a " + list(p.sigma_a_per_mm, p.rgb) + " --eta " +
+                               format_number(p.eta);
+  c += " --radius " +
                   (p.half_space ? std::string("inf") : format_number(p.radius_mm)) +
                   " --tolerance " + format_number(std::pow(10.0, p.log10_tolerance)) +
                   " --exposure " + format_number(p.exposure);
@@ -37,14 +66,16 @@ std::string figure_command(const ui::ExplorerParams& p, const std::string& prefi
          " --device " + std::to_string(p.device);
   if (p.log_distance) c += " --log-distance";
   if (p.show_planar) c += " --planar";
-  return c + " --out " + prefix;
+  c += " --width " + std::to_string(window_width) + " --height " + std::to_string(window_height);
+  return c + " --out " + shell_quote(prefix);
 }
 
 std::vector<std::string> write_figure(const ui::ExplorerParams& p, const ComputeResult& r,
                                       const std::vector<unsigned char>& rgba, int width,
-                                      int height, const std::string& prefix) {
+                                      int height, const std::string& prefix, int window_width,
+                                      int window_height) {
   const std::string png = prefix + ".png", csv = prefix + ".csv", json = prefix + ".json";
-  const std::string command = figure_command(p, prefix);
+  const std::string command = figure_command(p, prefix, window_width, window_height);
   if (!write_png(png, width, height, rgba)) throw std::runtime_error("cannot write " + png);
 
   std::ofstream c(csv);
@@ -89,7 +120,7 @@ std::vector<std::string> write_figure(const ui::ExplorerParams& p, const Compute
                      format_number(v[2]) + "]"
                : "[" + format_number(v[0]) + "]";
   };
-  j << "{\n  \"command\": \"" << command << "\",\n"
+  j << "{\n  \"command\": " << json_string(command) << ",\n"
     << "  \"material\": \"" << (p.material >= 0 ? jensen_materials()[p.material].name : "custom")
     << "\",\n  \"sigma_s_per_mm\": " << array(p.sigma_s_per_mm, p.rgb)
     << ",\n  \"sigma_a_per_mm\": " << array(p.sigma_a_per_mm, p.rgb)
@@ -99,7 +130,9 @@ std::vector<std::string> write_figure(const ui::ExplorerParams& p, const Compute
     << ",\n  \"exposure_stops\": " << format_number(p.exposure) << ",\n  \"backend\": \""
     << (p.backend ? "opencl" : "cpu") << "\",\n  \"precision\": \""
     << (p.precision ? "float" : "double") << "\",\n  \"reflectance_units\": \"mm^-2 per unit source power\""
-    << ",\n  \"files\": {\"png\": \"" << png << "\", \"csv\": \"" << csv << "\"}\n}\n";
+    << ",\n  \"note\": \"the plot is regenerated at its auto-fitted range; a zoom is not reproduced\""
+    << ",\n  \"files\": {\"png\": " << json_string(png) << ", \"csv\": " << json_string(csv)
+    << "}\n}\n";
   if (!j) throw std::runtime_error("cannot write " + json);
   return {png, csv, json};
 }

@@ -9,13 +9,17 @@
 
 namespace sss {
 
-// `sss-explorer export ...` for these parameters, writing to `prefix`.
-std::string figure_command(const ui::ExplorerParams& params, const std::string& prefix);
+// `sss-explorer export ...` for these parameters and window size, writing to `prefix`
+// (shell-quoted where needed).
+std::string figure_command(const ui::ExplorerParams& params, const std::string& prefix,
+                           int window_width, int window_height);
 
 // Writes prefix.png/.csv/.json; returns the three paths; throws std::runtime_error.
+// The window size goes into the command; the plot's zoom is not reproduced (the JSON says).
 std::vector<std::string> write_figure(const ui::ExplorerParams& params,
                                       const ComputeResult& result,
                                       const std::vector<unsigned char>& plot_rgba, int width,
-                                      int height, const std::string& prefix);
+                                      int height, const std::string& prefix, int window_width,
+                                      int window_height);
 
 }  // namespace sss

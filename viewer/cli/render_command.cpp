@@ -161,8 +161,11 @@ int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std:
     const Scene sc = resolve_scene(a);
     ui::ExplorerParams p;
     p.material = sc.material;
-    p.rgb = true;
+    p.rgb = !(a.has("sigma-s") && a.number_list("sigma-s").size() == 1 &&
+              a.number_list("sigma-a").size() == 1);
     p.linked = false;
+    if (p.material >= 0 && a.has("eta") && sc.rgb[0].eta != jensen_materials()[p.material].eta)
+      p.material = -1;  // η overridden: no longer the preset
     for (int c = 0; c < 3; ++c) {
       p.sigma_s_per_mm[c] = sc.rgb[c].sigma_s_per_mm;
       p.sigma_a_per_mm[c] = sc.rgb[c].sigma_a_per_mm;
@@ -193,10 +196,11 @@ SYNOPSIS
     sss-explorer export (--material NAME | --sigma-s S[,S,S] --sigma-a A[,A,A])
                         --radius R|inf [--eta E] [--tolerance T] [--exposure EV]
                         [--log-distance] [--planar] [--backend cpu|opencl]
-                        [--precision double|float] [--device N] --out PREFIX
+                        [--precision double|float] [--device N]
+                        [--width W --height H] --out PREFIX
 
 DESCRIPTION
-    Runs the explorer headless (OSMesa, 1400 x 880) and writes PREFIX.png (the plot
+    Runs the explorer headless (OSMesa, W x H, default 1400 x 880) and writes PREFIX.png (the plot
     panel), PREFIX.csv (distance, and per channel exact, its error bound and status,
     dipole, planar dipole; every parameter and unit in the header) and PREFIX.json (the
     parameters and the command that regenerates all three). The window's "Export figure"
@@ -207,7 +211,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
   return guarded("export", err, [&] {
     const Arguments a(args,
                       {"material", "sigma-s", "sigma-a", "eta", "radius", "tolerance",
-                       "exposure", "backend", "precision", "device", "out"},
+                       "exposure", "backend", "precision", "device", "out", "width", "height"},
                       {"help", "log-distance", "planar"});
     if (a.has("help")) {
       out << kExportHelp;
@@ -235,7 +239,10 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
         p.sigma_a_per_mm[c] = ab[p.rgb ? c : 0];
       }
     }
-    if (const auto eta = a.number("eta")) p.eta = *eta;
+    if (const auto eta = a.number("eta")) {
+      if (p.material >= 0 && *eta != p.eta) p.material = -1;  // no longer the preset
+      p.eta = *eta;
+    }
     const auto radius = a.number("radius");
     if (!radius) throw UsageError("missing --radius");
     p.half_space = std::isinf(*radius);
@@ -247,8 +254,17 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     require_in_range("exposure", p.exposure, -8, 8, "stops");
     p.log_distance = a.has("log-distance");
     p.show_planar = a.has("planar");
-    p.backend = a.text("backend").value_or("cpu") == "opencl";
-    p.precision = a.text("precision").value_or("double") == "float";
+    const std::string backend = a.text("backend").value_or("cpu");
+    const std::string precision = a.text("precision").value_or("double");
+    if (backend != "cpu" && backend != "opencl")
+      throw UsageError("--backend: '" + backend + "' is not one of cpu, opencl");
+    if (precision != "double" && precision != "float")
+      throw UsageError("--precision: '" + precision + "' is not one of double, float");
+    p.backend = backend == "opencl";
+    p.precision = precision == "float";
+    const long long width = a.integer("width").value_or(1400), height = a.integer("height").value_or(880);
+    if (width < 320 || width > 8192) throw ParameterError("width", double(width), "[320, 8192] pixels", "");
+    if (height < 240 || height > 8192) throw ParameterError("height", double(height), "[240, 8192] pixels", "");
     p.device = static_cast<int>(a.integer("device").value_or(0));
     const auto prefix = a.text("out");
     if (!prefix || prefix->empty()) throw UsageError("missing --out PREFIX");
@@ -258,7 +274,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
       validate_radius(m, p.half_space ? INFINITY : p.radius_mm);
     }
     std::vector<std::string> written;
-    screenshot_headless(p, 1400, 880, 3, [&](ExplorerApp& app, const Image& image) {
+    screenshot_headless(p, int(width), int(height), 3, [&](ExplorerApp& app, const Image& image) {
       if (!app.status().error.empty()) throw std::runtime_error(app.status().error);
       written = app.export_figure(image.rgba, image.width, image.height, *prefix);
     });
