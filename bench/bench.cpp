@@ -86,13 +86,19 @@ __attribute__((target("avx512f"))) double fma_avx512(long n) { return fma_peak_k
 __attribute__((target("avx2,fma"))) double fma_avx2(long n) { return fma_peak_kernel<V4>(n); }
 
 double fma_peak_gflops() {
-  const long iterations = 20'000'000;
+  // A peak is the best the core attains: the fastest of several runs, not the median.
+  const long iterations = 40'000'000;
   const bool wide = __builtin_cpu_supports("avx512f");
   const int lanes = wide ? 8 : 4;
   volatile double sink = 0;
-  const double t = median_seconds(5, [&] { sink = wide ? fma_avx512(iterations) : fma_avx2(iterations); });
+  double best = INFINITY;
+  for (int run = 0; run < 9; ++run) {
+    const auto start = Clock::now();
+    sink = wide ? fma_avx512(iterations) : fma_avx2(iterations);
+    best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
+  }
   (void)sink;
-  return 16.0 * lanes * 2.0 * iterations / t * 1e-9;
+  return 16.0 * lanes * 2.0 * iterations / best * 1e-9;
 }
 
 struct Row {
@@ -461,7 +467,8 @@ int main(int argc, char** argv) {
 
   std::ostringstream md;
   md << "One core, " << runs << " runs each, medians; 1024 samples; Reinsch–Clenshaw sum on `"
-     << sss::legendre_series_isa() << "`. Measured FMA peak of one core: "
+     << sss::legendre_series_isa() << "`. Measured FMA peak of one core (fastest of 9 runs of 16 "
+        "independent FMA chains): "
      << static_cast<int>(std::lround(peak)) << " GFLOP/s (double).\n\n";
   md << "| case | terms | coefficients (ms) | sum, 1024 samples (ms) | coefficients + sum (ms) | "
         "whole profile incl. dipoles (ms) | sum GFLOP/s | % of FMA peak |\n";
