@@ -28,9 +28,10 @@ add_library(sss_cli STATIC
   cli/main_command.cpp
   cli/profile_command.cpp
   cli/render_command.cpp
+  cli/sweep_command.cpp
 )
 target_include_directories(sss_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sss_cli PUBLIC sss_core sss_kernels sss_viewer)
+target_link_libraries(sss_cli PUBLIC sss_core sss_kernels sss_viewer Boost::boost)
 
 add_executable(sss-explorer main.cpp)
 target_link_libraries(sss-explorer PRIVATE sss_cli)

@@ -13,6 +13,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
 
 int run_profile(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int run_sweep(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_export(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_render(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_devices(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
@@ -22,5 +23,6 @@ extern const char* const kMainHelp;
 extern const char* const kRenderHelp;
 extern const char* const kScreenshotHelp;
 extern const char* const kExportHelp;
+extern const char* const kSweepHelp;
 
 }  // namespace sss::cli

@@ -17,6 +17,7 @@ SYNOPSIS
     sss-explorer render [options]      the split shaded sphere to a PNG, headless (OSMesa)
     sss-explorer screenshot [options]  the whole explorer window to a PNG, headless
     sss-explorer export [options]      the figure: plot PNG, data CSV, parameters JSON
+    sss-explorer sweep [options]       the whole domain on a grid: NaN/Inf, bounds, error
     sss-explorer devices               the OpenCL devices, with their indices
     sss-explorer help [COMMAND]        this text, or a command's options
 
@@ -72,6 +73,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   if (command == "render") return run_render(rest, out, err);
   if (command == "screenshot") return run_screenshot(rest, out, err);
   if (command == "export") return run_export(rest, out, err);
+  if (command == "sweep") return run_sweep(rest, out, err);
   if (command == "help" || command == "--help" || command == "-h") {
     if (rest.empty()) {
       out << kMainHelp;
@@ -83,14 +85,16 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       out << kScreenshotHelp;
     } else if (rest[0] == "export") {
       out << kExportHelp;
+    } else if (rest[0] == "sweep") {
+      out << kSweepHelp;
     } else {
-      err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: profile, render, screenshot, export)\n";
+      err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: profile, render, screenshot, export, sweep)\n";
       return 2;
     }
     return 0;
   }
   err << "sss-explorer: unknown command '" << command
-      << "' (commands: profile, render, screenshot, export, devices, help)\n";
+      << "' (commands: profile, render, screenshot, export, sweep, devices, help)\n";
   return 2;
 }
 
