@@ -10,7 +10,9 @@ add_library(sss_core STATIC
   series_summer.cpp
   sphere_profile.cpp
   materials.cpp
+  kelvin_reference.cpp
 )
 target_include_directories(sss_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sss_core PUBLIC Boost::boost)  # header-only: the Kelvin reference
 # The Reinsch step is written as a*b + c: let the compiler fuse it.
 set_source_files_properties(legendre_sum.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")

@@ -31,7 +31,7 @@ add_library(sss_cli STATIC
   cli/sweep_command.cpp
 )
 target_include_directories(sss_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sss_cli PUBLIC sss_core sss_kernels sss_viewer Boost::boost)
+target_link_libraries(sss_cli PUBLIC sss_core sss_kernels sss_viewer)
 
 add_executable(sss-explorer main.cpp)
 target_link_libraries(sss-explorer PRIVATE sss_cli)

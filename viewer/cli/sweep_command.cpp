@@ -2,8 +2,6 @@
 // finite, that no value lies more than its error bound below zero, that every series
 // converged within its stated truncation bound, and, on the σa = 0 subset, the error
 // against the Kelvin-image closed form evaluated at 50 digits (Boost.Multiprecision).
-#include <boost/multiprecision/cpp_bin_float.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +11,7 @@
 #include "arguments.h"
 #include "command_support.h"
 #include "commands.h"
+#include "kelvin_reference.h"
 #include "parameter_error.h"
 #include "sphere_profile.h"
 
@@ -37,25 +36,6 @@ DESCRIPTION
 )";
 
 namespace {
-
-using Big = boost::multiprecision::cpp_bin_float_50;
-
-// σa = 0: R(θ) = [F(θ) + (1/(R0 R)) q (x − q)/(1 − 2qx + q²)^{3/2}]/(4π), q = r'R0/R².
-double kelvin(const Medium& m, double radius, double distance) {
-  const Big st = Big(m.sigma_s_per_mm), eta = Big(m.eta);
-  const Big z0 = 1 / st, D = 1 / (3 * st);
-  const Big fdr = Big("-1.440") / (eta * eta) + Big("0.710") / eta + Big("0.668") +
-                  Big("0.0636") * eta;
-  const Big zb = 2 * (1 + fdr) / (1 - fdr) * D;
-  const Big r0 = Big(radius), rs = r0 - z0, rb = r0 + zb;
-  const Big h = boost::multiprecision::pow(boost::multiprecision::sin(Big(distance) / r0 / 2), 2);
-  const Big d2 = z0 * z0 + 4 * r0 * rs * h, d = boost::multiprecision::sqrt(d2);
-  const Big q = rs * r0 / (rb * rb), x = 1 - 2 * h;
-  const Big denom = (1 - q) * (1 - q) + 4 * q * h;
-  const Big image = q * (x - q) / (denom * boost::multiprecision::sqrt(denom)) / (r0 * rb);
-  return static_cast<double>(((z0 + 2 * rs * h) / (d2 * d) + image) /
-                             (4 * boost::math::constants::pi<Big>()));
-}
 
 struct Worst {
   double value = 0;
@@ -124,10 +104,10 @@ int run_sweep(const std::vector<std::string>& args, std::ostream& out, std::ostr
               below_error += !p.significant(i);
             }
             if (sigma_a != 0) continue;
-            const double peak = kelvin(m, radius, 0.0);
+            const double peak = double(kelvin_reference_reflectance(m, radius, 0.0));
             for (std::size_t i = 0; i < s.size(); ++i) {
               ++kelvin_points;
-              const double truth = kelvin(m, radius, s[i]);
+              const double truth = double(kelvin_reference_reflectance(m, radius, s[i]));
               const double e = std::abs(p.exact[i] - truth);
               char at[260];
               std::snprintf(at, sizeof at, "%s s=%.4g", where, s[i]);
