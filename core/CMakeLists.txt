@@ -15,8 +15,12 @@ add_library(sss_core STATIC
   naive_series.cpp
   curvature_study.cpp
   monte_carlo.cpp
+  numerics/quadrature.cpp
+  lighting/distant_light.cpp
 )
 target_include_directories(sss_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sss_core PUBLIC Boost::boost)  # header-only: the Kelvin reference
 # The Reinsch step is written as a*b + c: let the compiler fuse it.
 set_source_files_properties(legendre_sum.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
+# The moments' recurrence sums across nodes: let the compiler vectorise that reduction.
+set_source_files_properties(lighting/distant_light.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")

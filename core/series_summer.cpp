@@ -1,6 +1,7 @@
 #include "series_summer.h"
 
 #include <cfloat>
+#include <cmath>
 
 #include "legendre_sum.h"
 
@@ -10,7 +11,7 @@ double rounding_model(const std::vector<double>& c, double unit, std::size_t fir
                       std::size_t last) {
   double weighted = 0;
   for (std::size_t m = first; m < last && m < c.size(); ++m)
-    weighted += (kRoundingsPerTerm + kRoundingsPerOrder * static_cast<double>(m)) * c[m];
+    weighted += (kRoundingsPerTerm + kRoundingsPerOrder * static_cast<double>(m)) * std::fabs(c[m]);
   return unit * weighted;
 }
 

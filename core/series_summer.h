@@ -33,7 +33,8 @@ class SeriesSummer {
   virtual SeriesSumResult sum(const SeriesSumRequest& request) = 0;
 };
 
-// The double rounding model of legendre_sum.h for one channel's coefficients, with the
+// The double rounding model of legendre_sum.h for one channel's coefficients (of either
+// sign: the lit sphere's Funk–Hecke coefficients alternate), with the
 // unit roundoff `unit` (DBL_EPSILON for double) over orders [first, last).
 double rounding_model(const std::vector<double>& c, double unit, std::size_t first,
                       std::size_t last);

@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cfloat>
+#include <cmath>
 #include <cstddef>
 #include <cstdlib>
 #include <algorithm>
@@ -235,7 +236,7 @@ std::size_t float_split(const std::vector<double>& c, double budget) {
   std::size_t k = c.size();
   while (k > 1) {
     const double next =
-        weighted + (kRoundingsPerTerm + kRoundingsPerOrder * static_cast<double>(k - 1)) * c[k - 1];
+        weighted + (kRoundingsPerTerm + kRoundingsPerOrder * static_cast<double>(k - 1)) * std::fabs(c[k - 1]);
     if (FLT_EPSILON * next > budget) break;
     weighted = next;
     --k;

@@ -15,6 +15,7 @@ add_executable(sss-tests
   core/test_extended_reference.cpp
   core/test_curvature_study.cpp
   core/test_monte_carlo.cpp
+  core/lighting/test_distant_light.cpp
   viewer/test_profile_command.cpp
   viewer/test_render.cpp
   viewer/test_explorer_ui.cpp

@@ -39,6 +39,7 @@ add_library(sss_cli STATIC
   cli/bench_command.cpp
   cli/figure_command.cpp
   cli/mc_command.cpp
+  cli/lit_command.cpp
 )
 target_include_directories(sss_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sss_cli PUBLIC sss_core sss_kernels sss_viewer)

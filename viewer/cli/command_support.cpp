@@ -1,14 +1,100 @@
 #include "command_support.h"
 
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
 #include "arguments.h"
+#include "materials.h"
 #include "opencl_series.h"
 #include "parameter_error.h"
 #include "readme_section.h"
 
-#include <fstream>
-#include <sstream>
-
 namespace sss::cli {
+
+namespace {
+
+int channel_index(const std::string& c) {
+  if (c == "r" || c == "R") return 0;
+  if (c == "g" || c == "G") return 1;
+  if (c == "b" || c == "B") return 2;
+  throw UsageError("--channel: '" + c + "' is not one of r, g, b");
+}
+
+}  // namespace
+
+ResolvedMedium resolve_medium(const Arguments& a) {
+  ResolvedMedium r;
+  bool have_s = false, have_a = false;
+  if (const auto name = a.text("material")) {
+    const Material* m = find_material(*name);
+    if (!m)
+      throw UsageError("--material: unknown material '" + *name + "' (known: " +
+                       material_names() + ")");
+    const std::string channel = a.text("channel").value_or("r");
+    r.medium = m->channel(channel_index(channel));
+    r.material_note = std::string(m->name) + " channel " + channel;
+    have_s = have_a = true;
+  } else if (a.has("channel")) {
+    throw UsageError("--channel needs --material");
+  }
+  if (const auto v = a.number("sigma-s")) r.medium.sigma_s_per_mm = *v, have_s = true;
+  if (const auto v = a.number("sigma-a")) r.medium.sigma_a_per_mm = *v, have_a = true;
+  if (const auto v = a.number("eta")) r.medium.eta = *v;
+  if (!have_s) throw UsageError("missing --sigma-s (or --material)");
+  if (!have_a) throw UsageError("missing --sigma-a (or --material)");
+  const auto radius = a.number("radius");
+  if (!radius) throw UsageError("missing --radius");
+  r.radius_mm = *radius;
+  validate(r.medium);
+  validate_radius(r.medium, r.radius_mm);
+  return r;
+}
+
+ResolvedBackend resolve_backend(const Arguments& a) {
+  ResolvedBackend r;
+  r.backend = a.text("backend").value_or("cpu");
+  if (r.backend != "cpu" && r.backend != "opencl")
+    throw UsageError("--backend: '" + r.backend + "' is not one of cpu, opencl");
+  r.precision = a.text("precision").value_or("double");
+  if (r.precision != "double" && r.precision != "float")
+    throw UsageError("--precision: '" + r.precision + "' is not one of double, float");
+  if (r.backend == "cpu" && r.precision != "double")
+    throw UsageError("--precision float needs --backend opencl (the CPU path is double)");
+  if (r.backend == "cpu" && a.has("device"))
+    throw UsageError("--device needs --backend opencl");
+  if (const auto d = a.integer("device")) {
+    if (*d < 0 || *d > 1000) throw ParameterError("device", double(*d), "[0, 1000]", "");
+    r.device = static_cast<int>(*d);
+  }
+  return r;
+}
+
+void write_medium_lines(const ResolvedMedium& r, const MediumQuantities& q, std::ostream& out) {
+  out << "# medium: " << to_string(r.medium);
+  if (!r.material_note.empty()) out << " (" << r.material_note << ")";
+  out << "; radius=" << format_number(r.radius_mm) << " mm\n";
+  out << "# derived: sigma_t=" << format_number(q.sigma_t_per_mm)
+      << " mm^-1, albedo=" << format_number(q.albedo)
+      << ", D=" << format_number(q.diffusion_mm)
+      << " mm, sigma_tr=" << format_number(q.sigma_tr_per_mm)
+      << " mm^-1, z0=" << format_number(q.z0_mm) << " mm, Fdr=" << format_number(q.fresnel_diffuse)
+      << ", A=" << format_number(q.mismatch) << ", zb=" << format_number(q.zb_mm) << " mm\n";
+}
+
+std::string csv_number(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+std::string option_for(const std::string& parameter) {
+  if (parameter == "sigma_s") return "--sigma-s";
+  if (parameter == "sigma_a") return "--sigma-a";
+  if (parameter == "distance") return "--distances";
+  if (parameter == "angle") return "--angles";
+  return "--" + parameter;  // eta, radius, tolerance, samples, max-distance
+}
 
 void rewrite_readme_section(const std::string& readme, const std::string& name,
                             const std::string& body) {
@@ -44,7 +130,8 @@ int guarded(const std::string& command, std::ostream& err, const std::function<i
   } catch (const UsageError& e) {
     err << "sss-explorer " << command << ": " << e.what() << "\n";
   } catch (const ParameterError& e) {
-    err << "sss-explorer " << command << ": " << e.what() << " (--" << e.parameter() << ")\n";
+    err << "sss-explorer " << command << ": " << e.what() << " (" << option_for(e.parameter())
+        << ")\n";
   } catch (const std::exception& e) {
     err << "sss-explorer " << command << ": " << e.what() << "\n";
     return 1;

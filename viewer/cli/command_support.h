@@ -7,9 +7,37 @@
 #include <ostream>
 #include <string>
 
+#include "medium.h"
 #include "series_summer.h"
 
 namespace sss::cli {
+
+class Arguments;
+
+// One channel's medium and radius as `profile` and `lit` take them: --material NAME
+// [--channel r|g|b], overridden by --sigma-s/--sigma-a/--eta, and --radius (validated).
+struct ResolvedMedium {
+  Medium medium;
+  std::string material_note;  // "Skin1 channel r", or empty
+  double radius_mm = 0;
+};
+ResolvedMedium resolve_medium(const Arguments& a);
+
+// --backend cpu|opencl, --precision double|float, --device N, checked against each other.
+struct ResolvedBackend {
+  std::string backend = "cpu", precision = "double";
+  int device = -1;
+};
+ResolvedBackend resolve_backend(const Arguments& a);
+
+// The '# medium:' and '# derived:' metadata lines of the CSV commands.
+void write_medium_lines(const ResolvedMedium& r, const MediumQuantities& q, std::ostream& out);
+
+// A CSV number: the shortest text that reads back as the same double.
+std::string csv_number(double v);
+
+// The option that sets a core parameter, for messages ("sigma_s" -> "--sigma-s").
+std::string option_for(const std::string& parameter);
 
 // Null for the CPU; for "opencl" the device's summer, or null after saying on `err` why
 // the CPU path runs instead. Build options and logs go to `err`.

@@ -19,6 +19,7 @@ int run_render(const std::vector<std::string>& args, std::ostream& out, std::ost
 int run_bench(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_figure(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int run_lit(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_devices(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 extern const char* const kProfileHelp;
@@ -30,5 +31,6 @@ extern const char* const kSweepHelp;
 extern const char* const kBenchHelp;
 extern const char* const kFigureHelp;
 extern const char* const kMcHelp;
+extern const char* const kLitHelp;
 
 }  // namespace sss::cli

@@ -4,6 +4,8 @@
 #include "opencl_series.h"
 
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 namespace sss::cli {
 
@@ -12,6 +14,8 @@ const char* const kMainHelp = R"(NAME
 
 SYNOPSIS
     sss-explorer profile [options]     exact sphere solution beside the dipole, as CSV
+    sss-explorer lit [options]         the sphere under a distant light: exitance
+                                       against the angle from the light, as CSV
     sss-explorer                       the explorer window; with no display, a headless
                                        screenshot of it (the path is printed)
     sss-explorer render [options]      the split shaded sphere to a PNG, headless (OSMesa)
@@ -67,46 +71,61 @@ int run_main_job(std::ostream& out, std::ostream& err) {
                         out, err);
 }
 
+namespace {
+
+using CommandFunction = int (*)(const std::vector<std::string>&, std::ostream&, std::ostream&);
+
+struct Command {
+  const char* name;
+  CommandFunction run;
+  const char* const* help;  // null: no manual page
+};
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> table = {
+      {"profile", run_profile, &kProfileHelp}, {"lit", run_lit, &kLitHelp},
+      {"render", run_render, &kRenderHelp},    {"screenshot", run_screenshot, &kScreenshotHelp},
+      {"export", run_export, &kExportHelp},    {"sweep", run_sweep, &kSweepHelp},
+      {"bench", run_bench, &kBenchHelp},       {"figure", run_figure, &kFigureHelp},
+      {"mc", run_mc, &kMcHelp},                {"devices", run_devices, nullptr},
+  };
+  return table;
+}
+
+std::string command_names(bool with_help_only) {
+  std::string names;
+  for (const Command& c : commands()) {
+    if (with_help_only && !c.help) continue;
+    names += (names.empty() ? "" : ", ") + std::string(c.name);
+  }
+  return names;
+}
+
+}  // namespace
+
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (args.empty()) return run_main_job(out, err);
   const std::string& command = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (command == "profile") return run_profile(rest, out, err);
-  if (command == "devices") return run_devices(rest, out, err);
-  if (command == "render") return run_render(rest, out, err);
-  if (command == "screenshot") return run_screenshot(rest, out, err);
-  if (command == "export") return run_export(rest, out, err);
-  if (command == "sweep") return run_sweep(rest, out, err);
-  if (command == "bench") return run_bench(rest, out, err);
-  if (command == "figure") return run_figure(rest, out, err);
-  if (command == "mc") return run_mc(rest, out, err);
+  for (const Command& c : commands())
+    if (command == c.name) return c.run(rest, out, err);
   if (command == "help" || command == "--help" || command == "-h") {
     if (rest.empty()) {
       out << kMainHelp;
-    } else if (rest[0] == "profile") {
-      out << kProfileHelp;
-    } else if (rest[0] == "render") {
-      out << kRenderHelp;
-    } else if (rest[0] == "screenshot") {
-      out << kScreenshotHelp;
-    } else if (rest[0] == "export") {
-      out << kExportHelp;
-    } else if (rest[0] == "sweep") {
-      out << kSweepHelp;
-    } else if (rest[0] == "bench") {
-      out << kBenchHelp;
-    } else if (rest[0] == "figure") {
-      out << kFigureHelp;
-    } else if (rest[0] == "mc") {
-      out << kMcHelp;
-    } else {
-      err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: profile, render, screenshot, export, sweep, bench, figure, mc)\n";
-      return 2;
+      return 0;
     }
-    return 0;
+    for (const Command& c : commands()) {
+      if (rest[0] == c.name && c.help) {
+        out << *c.help;
+        return 0;
+      }
+    }
+    err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: "
+        << command_names(true) << ")\n";
+    return 2;
   }
-  err << "sss-explorer: unknown command '" << command
-      << "' (commands: profile, render, screenshot, export, sweep, bench, figure, mc, devices, help)\n";
+  err << "sss-explorer: unknown command '" << command << "' (commands: " << command_names(false)
+      << ", help)\n";
   return 2;
 }
 

@@ -82,69 +82,17 @@ const std::vector<std::string> kValueOptions = {
     "sigma-s",  "sigma-a", "eta",     "radius",    "distances", "samples", "max-distance",
     "material", "channel", "backend", "precision", "device",    "tolerance"};
 
-int channel_index(const std::string& c) {
-  if (c == "r" || c == "R") return 0;
-  if (c == "g" || c == "G") return 1;
-  if (c == "b" || c == "B") return 2;
-  throw UsageError("--channel: '" + c + "' is not one of r, g, b");
-}
-
-std::string number_text(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
-
 struct ResolvedProfile {
-  Medium medium;
-  std::string material_note;
-  double radius_mm = 0;
+  ResolvedMedium medium;
   std::vector<double> distances;
   ProfileOptions options;
-  std::string backend = "cpu", precision = "double";
-  int device = -1;
+  ResolvedBackend backend;
 };
 
 ResolvedProfile resolve(const Arguments& a) {
   ResolvedProfile r;
-  bool have_s = false, have_a = false;
-  if (const auto name = a.text("material")) {
-    const Material* m = find_material(*name);
-    if (!m)
-      throw UsageError("--material: unknown material '" + *name + "' (known: " +
-                       material_names() + ")");
-    const std::string channel = a.text("channel").value_or("r");
-    r.medium = m->channel(channel_index(channel));
-    r.material_note = std::string(m->name) + " channel " + channel;
-    have_s = have_a = true;
-  } else if (a.has("channel")) {
-    throw UsageError("--channel needs --material");
-  }
-  if (const auto v = a.number("sigma-s")) r.medium.sigma_s_per_mm = *v, have_s = true;
-  if (const auto v = a.number("sigma-a")) r.medium.sigma_a_per_mm = *v, have_a = true;
-  if (const auto v = a.number("eta")) r.medium.eta = *v;
-  if (!have_s) throw UsageError("missing --sigma-s (or --material)");
-  if (!have_a) throw UsageError("missing --sigma-a (or --material)");
-  const auto radius = a.number("radius");
-  if (!radius) throw UsageError("missing --radius");
-  r.radius_mm = *radius;
-  validate(r.medium);
-  validate_radius(r.medium, r.radius_mm);
-
-  r.backend = a.text("backend").value_or("cpu");
-  if (r.backend != "cpu" && r.backend != "opencl")
-    throw UsageError("--backend: '" + r.backend + "' is not one of cpu, opencl");
-  r.precision = a.text("precision").value_or("double");
-  if (r.precision != "double" && r.precision != "float")
-    throw UsageError("--precision: '" + r.precision + "' is not one of double, float");
-  if (r.backend == "cpu" && r.precision != "double")
-    throw UsageError("--precision float needs --backend opencl (the CPU path is double)");
-  if (r.backend == "cpu" && a.has("device"))
-    throw UsageError("--device needs --backend opencl");
-  if (const auto d = a.integer("device")) {
-    if (*d < 0 || *d > 1000) throw ParameterError("device", double(*d), "[0, 1000]", "");
-    r.device = static_cast<int>(*d);
-  }
+  r.medium = resolve_medium(a);
+  r.backend = resolve_backend(a);
   if (const auto t = a.number("tolerance")) r.options.tolerance = *t;
   validate_options(r.options);
 
@@ -160,7 +108,7 @@ ResolvedProfile resolve(const Arguments& a) {
     if (!n || !d) throw UsageError("--samples and --max-distance go together");
     if (*n < 2 || *n > 1000000)
       throw ParameterError("samples", static_cast<double>(*n), "[2, 1000000]", "");
-    const double limit = max_distance_mm(r.radius_mm);
+    const double limit = max_distance_mm(r.medium.radius_mm);
     if (!(*d > 0 && *d <= limit))
       throw ParameterError("max-distance", *d, "(0, " + format_number(limit) + " mm]", "mm");
     for (long long i = 0; i < *n; ++i)
@@ -176,15 +124,7 @@ void write_profile(const std::vector<std::string>& args, const ResolvedProfile& 
   out << "# sss-explorer profile: exact diffusion solution on a sphere (arXiv 1010.2623)"
          " beside the dipole [JMLH01]\n";
   out << "# command: sss-explorer profile " << quote_command_line(args) << "\n";
-  out << "# medium: " << to_string(r.medium);
-  if (!r.material_note.empty()) out << " (" << r.material_note << ")";
-  out << "; radius=" << format_number(r.radius_mm) << " mm\n";
-  out << "# derived: sigma_t=" << format_number(q.sigma_t_per_mm)
-      << " mm^-1, albedo=" << format_number(q.albedo)
-      << ", D=" << format_number(q.diffusion_mm)
-      << " mm, sigma_tr=" << format_number(q.sigma_tr_per_mm)
-      << " mm^-1, z0=" << format_number(q.z0_mm) << " mm, Fdr=" << format_number(q.fresnel_diffuse)
-      << ", A=" << format_number(q.mismatch) << ", zb=" << format_number(q.zb_mm) << " mm\n";
+  write_medium_lines(r.medium, q, out);
   out << "# units: distance in mm; reflectance per unit source power in mm^-2 (paper eq. 5);"
          " multiply by albedo for Jensen's R_d\n";
   out << "# series: summed on " << p.summed_on << "; coefficients in long double on the CPU; terms="
@@ -196,35 +136,28 @@ void write_profile(const std::vector<std::string>& args, const ResolvedProfile& 
   out << "# below_error samples: " << unresolved << " of " << p.exact.size() << "\n";
   out << "distance_mm,exact,dipole,planar_dipole,chord_dipole,exact_error,exact_status\n";
   for (std::size_t i = 0; i < p.exact.size(); ++i) {
-    out << number_text(p.distance_mm[i]) << ',' << number_text(p.exact[i]) << ','
-        << number_text(p.dipole[i]) << ',' << number_text(p.planar_dipole[i]) << ','
-        << number_text(p.chord_dipole[i]) << ',' << number_text(p.exact_error[i]) << ','
+    out << csv_number(p.distance_mm[i]) << ',' << csv_number(p.exact[i]) << ','
+        << csv_number(p.dipole[i]) << ',' << csv_number(p.planar_dipole[i]) << ','
+        << csv_number(p.chord_dipole[i]) << ',' << csv_number(p.exact_error[i]) << ','
         << (p.significant(i) ? "ok" : "below_error") << '\n';
   }
-}
-
-// The option that sets each core parameter, for messages.
-std::string option_for(const std::string& parameter) {
-  if (parameter == "sigma_s") return "--sigma-s";
-  if (parameter == "sigma_a") return "--sigma-a";
-  if (parameter == "distance") return "--distances";
-  if (parameter == "samples" || parameter == "max-distance") return "--" + parameter;
-  return "--" + parameter;  // eta, radius, tolerance
 }
 
 }  // namespace
 
 int run_profile(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  try {
+  return guarded("profile", err, [&] {
     const Arguments a(args, kValueOptions, {"help"});
     if (a.has("help")) {
       out << kProfileHelp;
       return 0;
     }
     const ResolvedProfile r = resolve(a);
-    const auto summer = choose_summer("profile", r.backend, r.precision, r.device, err);
-    const Profile p =
-        sphere_profiles({r.medium}, r.radius_mm, r.distances, r.options, summer.get()).front();
+    const auto summer =
+        choose_summer("profile", r.backend.backend, r.backend.precision, r.backend.device, err);
+    const Profile p = sphere_profiles({r.medium.medium}, r.medium.radius_mm, r.distances,
+                                      r.options, summer.get())
+                          .front();
     if (!p.converged) {
       err << "sss-explorer profile: the series did not converge within " << p.terms
           << " terms (tail bound " << format_number(p.truncation_bound) << " mm^-2)\n";
@@ -239,15 +172,7 @@ int run_profile(const std::vector<std::string>& args, std::ostream& out, std::os
       return 1;
     }
     return 0;
-  } catch (const UsageError& e) {
-    err << "sss-explorer profile: " << e.what() << "\n";
-  } catch (const ParameterError& e) {
-    err << "sss-explorer profile: " << e.what() << " (" << option_for(e.parameter()) << ")\n";
-  } catch (const std::exception& e) {
-    err << "sss-explorer profile: " << e.what() << "\n";
-    return 1;
-  }
-  return 2;
+  });
 }
 
 }  // namespace sss::cli

@@ -1,0 +1,554 @@
+#include "lighting/distant_light.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "dipole.h"
+#include "geometry.h"
+#include "legendre_sum.h"
+#include "numerics/quadrature.h"
+#include "parameter_error.h"
+#include "series_summer.h"
+#include "sphere_series.h"
+
+namespace sss {
+namespace {
+
+constexpr double kInv4Pi = 0.07957747154594766788;
+constexpr double kEps = DBL_EPSILON;
+constexpr double kDegree = M_PI / 180;
+
+// Ft(η, 1): the Fresnel transmittance at normal incidence, 4η/(1 + η)². h(μ) = μ Ft(η, μ)
+// rises monotonically from 0 to this, so its total variation on [0, 1] is Ft(η, 1).
+double normal_transmittance(double eta) { return 4 * eta / ((1 + eta) * (1 + eta)); }
+
+double sin2_half(double theta) {
+  const double s = std::sin(0.5 * theta);
+  return s * s;
+}
+
+SurfacePoint point_at(double theta) {
+  const double h = sin2_half(theta);
+  const double c = std::cos(0.5 * theta);
+  return {theta, h, c * c};
+}
+
+// ---- Funk–Hecke moments of the entering power (PHYSICS.md §7) ----
+//
+// e_m = 2π ∫₀¹ h(t) P_m(t) dt, by composite Gauss–Legendre in θ (t = cos θ), where P_m
+// oscillates evenly: panels short enough that (m + ½)·width ≤ kMomentPhasePerPanel, so a
+// 20-point rule integrates each panel's oscillation to rounding (checked against the
+// closed form at η = 1 in tests/core/lighting). P_m(t_j) by the forward three-term
+// recurrence, which is stable on [−1, 1].
+constexpr std::size_t kMomentNodesPerPanel = 20;
+constexpr double kMomentPhasePerPanel = 8;
+constexpr std::size_t kMomentChunk = 64;  // nodes whose recurrences run side by side
+
+struct MomentNodes {
+  std::vector<double> t, weight;  // weight includes 2π h(t) sin θ dθ
+};
+
+std::size_t moment_panels(std::size_t terms) {
+  const double panels = std::ceil(0.5 * M_PI * (terms + 0.5) / kMomentPhasePerPanel);
+  return std::max<std::size_t>(4, static_cast<std::size_t>(panels));
+}
+
+MomentNodes moment_nodes(double eta, std::size_t terms) {
+  const QuadratureRule& rule = gauss_legendre(kMomentNodesPerPanel);
+  const std::size_t panels = moment_panels(terms);
+  const double width = 0.5 * M_PI / static_cast<double>(panels);
+  MomentNodes nodes;
+  for (std::size_t p = 0; p < panels; ++p) {
+    const double mid = (p + 0.5) * width;
+    for (std::size_t i = 0; i < rule.node.size(); ++i) {
+      const double theta = mid + 0.5 * width * rule.node[i];
+      const double t = std::cos(theta);
+      nodes.t.push_back(t);
+      nodes.weight.push_back(2 * M_PI * 0.5 * width * rule.weight[i] * std::sin(theta) *
+                             entering_power_density(eta, t));
+    }
+  }
+  const std::size_t padded = (nodes.t.size() + kMomentChunk - 1) / kMomentChunk * kMomentChunk;
+  nodes.t.resize(padded, 0.0);
+  nodes.weight.resize(padded, 0.0);
+  return nodes;
+}
+
+// e[m] += Σ_j w_j P_m(t_j) over one chunk of nodes, for m < terms.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void accumulate_moments(
+    const double* t, const double* w, std::size_t terms, double* e) {
+  double p_prev[kMomentChunk], p_cur[kMomentChunk];
+  double s0 = 0, s1 = 0;
+  for (std::size_t j = 0; j < kMomentChunk; ++j) {
+    p_prev[j] = 1;
+    p_cur[j] = t[j];
+    s0 += w[j];
+    s1 += w[j] * t[j];
+  }
+  e[0] += s0;
+  if (terms > 1) e[1] += s1;
+  for (std::size_t m = 2; m < terms; ++m) {
+    // P_m = ((2m − 1) t P_{m−1} − (m − 1) P_{m−2})/m
+    const double a = (2.0 * m - 1) / m, b = (m - 1.0) / m;
+    double sum = 0;
+#pragma omp simd reduction(+ : sum)
+    for (std::size_t j = 0; j < kMomentChunk; ++j) {
+      const double p_next = a * t[j] * p_cur[j] - b * p_prev[j];
+      p_prev[j] = p_cur[j];
+      p_cur[j] = p_next;
+      sum += w[j] * p_next;
+    }
+    e[m] += sum;
+  }
+}
+
+std::vector<double> compute_moments(double eta, std::size_t terms) {
+  const MomentNodes nodes = moment_nodes(eta, terms);
+  std::vector<double> e(terms, 0.0);
+  for (std::size_t j0 = 0; j0 < nodes.t.size(); j0 += kMomentChunk)
+    accumulate_moments(nodes.t.data() + j0, nodes.weight.data() + j0, terms, e.data());
+  return e;
+}
+
+// Rounding of e_m, in units of ε·2π Ft(η, 1): a random-walk model of the sums over the
+// nodes and of the recurrence's errors in P_m(t_j), 2(√m + 32 + √nodes). Measured against
+// the same sums in long double: at most 21 at m ≤ 1 and below 1 from m = 10 on, for
+// 5·10^4 nodes (the model: ≥ 510); the closed form at η = 1 holds it in the tests.
+double moment_rounding(std::size_t m, std::size_t nodes) {
+  return 2 * (std::sqrt(static_cast<double>(m)) + 32 + std::sqrt(static_cast<double>(nodes)));
+}
+
+// The moments depend on η alone: kept for the last few η, extended when more are needed.
+std::shared_ptr<const std::vector<double>> moments(double eta, std::size_t terms) {
+  static std::mutex mutex;
+  static std::map<double, std::shared_ptr<const std::vector<double>>> cache;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = cache.find(eta);
+    if (it != cache.end() && it->second->size() >= terms) return it->second;
+  }
+  // Computed with some headroom, so that a slightly larger sphere reuses them.
+  auto e = std::make_shared<const std::vector<double>>(
+      compute_moments(eta, std::max<std::size_t>(64, terms + terms / 4)));
+  std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() >= 8) cache.clear();
+  cache[eta] = e;
+  return e;
+}
+
+// ---- the peaked parts in angle space ----
+//
+// B_K(γ) = α' R0² ∫ K(θ) H(γ, θ) sin θ dθ, H(γ, θ) = ∫₀^{2π} h(cos γ cos θ + sin γ sin θ cos φ) dφ,
+// θ, φ the position of the entry point about the exit point. H vanishes unless
+// |γ − θ| < 90°, and has kinks where the clamp begins (θ = |90° − γ|) and ends
+// (θ = 90° + γ): panel breaks there, panels graded geometrically towards each break and
+// towards the kernel's peak at θ = 0. 15-point Gauss–Kronrod panels in θ; in φ, adaptive
+// Gauss–Kronrod on [0, φ0], cos φ0 = −cot γ cot θ.
+
+// Shares of the absolute accuracy target (tolerance × 1e-3 of the peak): the correction
+// series' truncation and each H, relative to its scale 2π Ft(η, 1), a tenth.
+constexpr double kTailShare = 0.5;
+constexpr double kAzimuthShare = 0.1;
+constexpr double kSignificantFraction = 1e-3;  // the contract's "where B ≥ 1e-3 of the peak"
+constexpr int kAzimuthMaxDepth = 12;
+
+using QuadratureValue = KernelIntegral;
+
+// 2 ∫_a^b h(A + B cos φ) dφ, bisected until the Kronrod–Gauss difference is below tol.
+void azimuth_panel(double eta, double A, double B, double a, double b, double tol, int depth,
+                   QuadratureValue& out) {
+  const KronrodRule& rule = gauss_kronrod_15();
+  const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+  double kronrod = 0, gauss = 0;
+  for (int i = 0; i < 15; ++i) {
+    const double f = entering_power_density(eta, A + B * std::cos(mid + half * rule.node[i]));
+    kronrod += rule.kronrod_weight[i] * f;
+    gauss += rule.gauss_weight[i] * f;
+  }
+  kronrod *= 2 * half;
+  gauss *= 2 * half;
+  const double error = std::fabs(kronrod - gauss);
+  if (error <= tol || depth >= kAzimuthMaxDepth) {
+    out.value += kronrod;
+    out.error += error;
+    return;
+  }
+  azimuth_panel(eta, A, B, a, mid, 0.5 * tol, depth + 1, out);
+  azimuth_panel(eta, A, B, mid, b, 0.5 * tol, depth + 1, out);
+}
+
+QuadratureValue azimuth_integral(double eta, double gamma, double theta, double tol) {
+  const double A = std::cos(gamma) * std::cos(theta), B = std::sin(gamma) * std::sin(theta);
+  QuadratureValue out;
+  if (A + B <= 0) return out;  // the whole circle is unlit
+  if (B <= 0 || A - B >= 0) {  // the whole circle is lit
+    if (B <= 0) {
+      out.value = 2 * M_PI * entering_power_density(eta, A);
+      return out;
+    }
+    azimuth_panel(eta, A, B, 0, M_PI, tol, 0, out);
+    return out;
+  }
+  azimuth_panel(eta, A, B, 0, std::acos(-A / B), tol, 0, out);
+  return out;
+}
+
+// Breaks at a and b, panels halving towards a down to da and towards b down to db, none
+// wider than kMaxPanel (so that the Kronrod–Gauss difference stays a useful estimate);
+// appends the edges after a.
+constexpr double kMaxPanel = M_PI / 16;
+
+void graded_edges(double a, double b, double da, double db, std::vector<double>& edges) {
+  const double half = 0.5 * (b - a);
+  std::vector<double> inner;  // increasing, from a (exclusive) to b (inclusive)
+  std::vector<double> left;
+  for (double d = half; d > da && d > 0; d *= 0.5) left.push_back(a + 0.5 * d);
+  inner.assign(left.rbegin(), left.rend());
+  inner.push_back(a + half);
+  for (double d = half; d > db && d > 0; d *= 0.5) inner.push_back(b - 0.5 * d);
+  inner.push_back(b);
+  double previous = a;
+  for (double edge : inner) {
+    const double pieces = std::ceil((edge - previous) / kMaxPanel);
+    for (double k = 1; k < pieces; ++k) edges.push_back(previous + (edge - previous) * k / pieces);
+    edges.push_back(edge);
+    previous = edge;
+  }
+}
+
+// Finest panel near a break: the kernel's angular width near the peak, 1e-3 rad elsewhere
+// (H is then like |θ − θk|^{3/2} or smoother, and its innermost panel's share is ~1e-14).
+double break_resolution(double theta_break, double width) {
+  return std::min(1e-3, 0.25 * std::max(width, theta_break));
+}
+
+struct ThetaNode {
+  SurfacePoint point;
+  double kronrod;  // α'-free quadrature weight: Kronrod weight · sin θ · H
+  double gauss;    // the embedded Gauss weight · sin θ · H (zero off its nodes)
+  double azimuth_error;  // Kronrod weight · sin θ · (error of H)
+  std::size_t panel;
+};
+
+std::vector<ThetaNode> theta_nodes(double eta, double gamma, double width, double h_tol) {
+  // The circle of entry points at θ is lit somewhere for |γ − θ| < 90° and everywhere for
+  // γ + θ < 90° or γ + θ > 270°: breaks at the ends and where the clamp starts or stops.
+  const double lo = std::max(0.0, gamma - 0.5 * M_PI), hi = std::min(M_PI, gamma + 0.5 * M_PI);
+  std::vector<double> breaks = {lo, hi};
+  for (double kink : {0.5 * M_PI - gamma, 1.5 * M_PI - gamma})
+    if (kink > lo && kink < hi) breaks.push_back(kink);
+  std::sort(breaks.begin(), breaks.end());
+  std::vector<double> edges = {lo};
+  for (std::size_t i = 0; i + 1 < breaks.size(); ++i) {
+    const double a = breaks[i], b = breaks[i + 1];
+    if (!(b > a)) continue;
+    // The peak at θ = 0 needs the kernel's width; the end at π is smooth.
+    const double da = a == 0 ? 0.25 * width : break_resolution(a, width);
+    const double db = b == M_PI ? b - a : break_resolution(b, width);
+    graded_edges(a, b, da, db, edges);
+  }
+  const KronrodRule& rule = gauss_kronrod_15();
+  std::vector<ThetaNode> nodes;
+  for (std::size_t p = 0; p + 1 < edges.size(); ++p) {
+    const double a = edges[p], b = edges[p + 1];
+    if (!(b > a)) continue;
+    const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+    for (int i = 0; i < 15; ++i) {
+      const double theta = mid + half * rule.node[i];
+      const QuadratureValue H = azimuth_integral(eta, gamma, theta, h_tol);
+      const double s = half * std::sin(theta);
+      nodes.push_back({point_at(theta), s * rule.kronrod_weight[i] * H.value,
+                       s * rule.gauss_weight[i] * H.value, s * rule.kronrod_weight[i] * H.error,
+                       p});
+    }
+  }
+  return nodes;
+}
+
+// One kernel integrated over the nodes of one γ: value, and the Kronrod–Gauss differences
+// of each panel plus the azimuthal errors, as the quadrature error estimate.
+template <class Kernel>
+QuadratureValue integrate_kernel(const std::vector<ThetaNode>& nodes, const Kernel& kernel) {
+  QuadratureValue out;
+  double panel_difference = 0;
+  std::size_t panel = nodes.empty() ? 0 : nodes.front().panel;
+  for (const ThetaNode& n : nodes) {
+    if (n.panel != panel) {
+      out.error += std::fabs(panel_difference);
+      panel_difference = 0;
+      panel = n.panel;
+    }
+    const double k = kernel(n.point);
+    out.value += n.kronrod * k;
+    panel_difference += (n.kronrod - n.gauss) * k;
+    out.error += n.azimuth_error * k;
+  }
+  out.error += std::fabs(panel_difference);
+  // Rounding of the sum itself: one per node, relative to the value (all terms ≥ 0).
+  out.error += kEps * static_cast<double>(nodes.size()) * out.value;
+  return out;
+}
+
+// Jensen's total diffuse reflectance of the half-space per unit α': ½(e^{−k z0} + e^{−k zv}).
+double half_space_total(const MediumQuantities& q) {
+  const double k = q.sigma_tr_per_mm, zv = q.z0_mm + 2 * q.zb_mm;
+  return 0.5 * (std::exp(-k * q.z0_mm) + std::exp(-k * zv));
+}
+
+// The correction series' Funk–Hecke coefficients d_m = c_m e_m, truncated where the
+// remaining tail, bounded with |e_m| ≤ 4π Ft(η,1)/(2m + 1), is below tol_abs (in B/E0).
+// (Integrating by parts, ∫₀¹ h P_m = −∫₀¹ h' (P_{m+1} − P_{m−1}) dt/(2m + 1), with h(0) = 0,
+// |P| ≤ 1 and h increasing.)
+struct CorrectionSeries {
+  SeriesCoefficients d;  // d_m in .c; .tail_bound bounds the neglected part
+  double moment_error = 0;  // bound on Σ c_m |δe_m|, the moments' rounding
+};
+
+CorrectionSeries correction_series(const MediumQuantities& q, double eta, double radius,
+                                   double tol_abs, const std::atomic<bool>* cancel) {
+  const double scale = q.albedo * radius * radius * kInv4Pi;  // B/E0 per unit of Σ d_m P_m
+  const double ft1 = normal_transmittance(eta);
+  const SphereGeometry g = sphere_geometry(q, radius);
+  // Without the 1/(2m+1) of the moments' bound first, then trimmed with it.
+  const SeriesCoefficients c = sphere_series_coefficients(
+      q, g, tol_abs / (scale * 4 * M_PI * ft1), std::size_t{1} << 26, cancel);
+  const std::size_t computed = c.c.size();
+  std::vector<double> tail_from(computed + 1);
+  tail_from[computed] = c.tail_bound / (2.0 * computed + 1);
+  for (std::size_t m = computed; m-- > 0;) tail_from[m] = tail_from[m + 1] + c.c[m] / (2.0 * m + 1);
+  std::size_t terms = 1;
+  while (terms < computed && scale * 4 * M_PI * ft1 * tail_from[terms] > tol_abs) ++terms;
+  CorrectionSeries out;
+  out.d.tail_bound = 4 * M_PI * ft1 * tail_from[terms];
+  out.d.converged = c.converged;
+  const auto e = moments(eta, terms);
+  const std::size_t nodes = kMomentNodesPerPanel * moment_panels(e->size());
+  out.d.c.resize(terms);
+  for (std::size_t m = 0; m < terms; ++m) {
+    out.d.c[m] = c.c[m] * (*e)[m];
+    out.d.sum += out.d.c[m];
+    out.moment_error += kEps * moment_rounding(m, nodes) * 2 * M_PI * ft1 * c.c[m];
+  }
+  return out;
+}
+
+void require_not_cancelled(const std::atomic<bool>* cancel) {
+  if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+}
+
+// body(i) for i < n on every hardware thread; each i is written by one thread only.
+template <class Body>
+void parallel_for(std::size_t n, const Body& body, const std::atomic<bool>* cancel) {
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
+      if (cancel && cancel->load(std::memory_order_relaxed)) return;
+      body(i);
+    }
+  };
+  const unsigned threads = std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), n);
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  require_not_cancelled(cancel);
+}
+
+}  // namespace
+
+double fresnel_transmittance_in(double eta, double mu) {
+  if (!(mu > 0)) return 0.0;
+  if (eta == 1.0) return 1.0;
+  mu = std::min(mu, 1.0);
+  // cos θt from Snell, sin θt = sin θi/η; 1 − r² = 4ab/(a + b)² for r = (a − b)/(a + b),
+  // so no cancellation near normal incidence or grazing.
+  const double cos_t = std::sqrt(1 - (1 - mu * mu) / (eta * eta));
+  const double s = mu + eta * cos_t, p = eta * mu + cos_t;
+  return 2 * eta * mu * cos_t * (1 / (s * s) + 1 / (p * p));
+}
+
+double entering_power_density(double eta, double mu) {
+  return mu > 0 ? mu * fresnel_transmittance_in(eta, mu) : 0.0;
+}
+
+std::vector<double> entering_power_moments(double eta, std::size_t terms) {
+  require_in_range("eta", eta, Domain::kEtaMin, Domain::kEtaMax, "");
+  const auto e = moments(eta, terms);
+  return std::vector<double>(e->begin(), e->begin() + static_cast<std::ptrdiff_t>(terms));
+}
+
+KernelIntegral lit_kernel_integral(const std::function<double(double theta_rad)>& kernel,
+                                   double eta, double gamma_deg, double width_rad,
+                                   double tolerance) {
+  require_in_range("eta", eta, Domain::kEtaMin, Domain::kEtaMax, "");
+  require_in_range("angle", gamma_deg, 0.0, 180.0, "deg");
+  const double h_tol = kAzimuthShare * tolerance * 2 * M_PI * normal_transmittance(eta);
+  const auto nodes = theta_nodes(eta, gamma_deg * kDegree, width_rad, h_tol);
+  return integrate_kernel(nodes, [&](const SurfacePoint& p) { return kernel(p.theta); });
+}
+
+std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double radius_mm,
+                                     const std::vector<double>& angles_deg,
+                                     const LitOptions& options, SeriesSummer* summer) {
+  std::vector<LitProfile> out(channels.size());
+  for (std::size_t ch = 0; ch < channels.size(); ++ch) {
+    out[ch].quantities = derive(channels[ch]);
+    validate_radius(channels[ch], radius_mm);
+    if (ch > 0 && channels[ch].eta != channels[0].eta)
+      throw ParameterError("eta", channels[ch].eta,
+                           "the same for every channel (" + format_number(channels[0].eta) + ")",
+                           "");
+  }
+  require_in_range("tolerance", options.tolerance, 1e-12, 1e-3, "");
+  for (double a : angles_deg) require_in_range("angle", a, 0.0, 180.0, "deg");
+  if (channels.empty()) return out;
+  const double eta = channels[0].eta;
+  const std::size_t n = angles_deg.size();
+
+  for (LitProfile& p : out) {
+    p.radius_mm = radius_mm;
+    p.angle_deg = angles_deg;
+    p.local.resize(n);
+    const double total = p.quantities.albedo * half_space_total(p.quantities);
+    for (std::size_t i = 0; i < n; ++i) {
+      // cos γ as sin(90° − γ): exactly 0 at the terminator, and accurate near it.
+      const double mu = std::sin((90 - angles_deg[i]) * kDegree);
+      p.local[i] = entering_power_density(eta, mu) * total;
+    }
+  }
+  if (std::isinf(radius_mm)) {  // the flat surface: no spread changes the exitance
+    for (LitProfile& p : out) {
+      p.exact = p.dipole = p.chord_dipole = p.local;
+      p.exact_error.resize(n);
+      for (std::size_t i = 0; i < n; ++i) p.exact_error[i] = 16 * kEps * p.local[i];
+      p.peak = normal_transmittance(eta) * p.quantities.albedo * half_space_total(p.quantities);
+    }
+    return out;
+  }
+
+  // Absolute accuracy target per channel: tolerance × 1e-3 of the flat-surface peak, so
+  // that values above 1e-3 of the maximum meet `tolerance` relatively.
+  std::vector<double> tol_abs(out.size());
+  std::vector<CorrectionSeries> corrections;
+  std::vector<SphereGeometry> geometry;
+  double width = INFINITY;
+  for (std::size_t ch = 0; ch < out.size(); ++ch) {
+    const MediumQuantities& q = out[ch].quantities;
+    tol_abs[ch] = options.tolerance * kSignificantFraction * normal_transmittance(eta) *
+                  q.albedo * half_space_total(q);
+    corrections.push_back(
+        correction_series(q, eta, radius_mm, kTailShare * tol_abs[ch], options.cancel));
+    geometry.push_back(sphere_geometry(q, radius_mm));
+    width = std::min(width, q.z0_mm / radius_mm);
+    require_not_cancelled(options.cancel);
+  }
+
+  // The correction series at every γ at once, near and far sides as in sphere_profile,
+  // all channels in one call to the summer.
+  SeriesSumRequest request;
+  std::vector<std::size_t> near_index, far_index;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double g = angles_deg[i] * kDegree;
+    if (angles_deg[i] <= 90) {
+      request.u_near.push_back(2 * sin2_half(g));
+      near_index.push_back(i);
+    } else {
+      const double c = std::cos(0.5 * g);
+      request.u_far.push_back(2 * c * c);
+      far_index.push_back(i);
+    }
+  }
+  for (std::size_t ch = 0; ch < out.size(); ++ch) {
+    request.channels.push_back(&corrections[ch].d);
+    const double units = out[ch].quantities.albedo * radius_mm * radius_mm * kInv4Pi;
+    request.scale.push_back(tol_abs[ch] / (options.tolerance * kSignificantFraction) / units);
+  }
+  CpuSeriesSummer cpu;
+  SeriesSummer& sums_on = summer ? *summer : cpu;
+  const SeriesSumResult sums = sums_on.sum(request);
+  require_not_cancelled(options.cancel);
+  for (std::size_t ch = 0; ch < out.size(); ++ch) {
+    LitProfile& p = out[ch];
+    const CorrectionSeries& cs = corrections[ch];
+    const double units = p.quantities.albedo * radius_mm * radius_mm * kInv4Pi;
+    p.exact.assign(n, 0.0);
+    p.exact_error.assign(
+        n, units * (cs.d.tail_bound + sums.rounding_bound[ch] + cs.moment_error));
+    for (std::size_t j = 0; j < near_index.size(); ++j)
+      p.exact[near_index[j]] = units * sums.near[ch][j];
+    for (std::size_t j = 0; j < far_index.size(); ++j)
+      p.exact[far_index[j]] = units * sums.far[ch][j];
+    p.dipole.assign(n, 0.0);
+    p.chord_dipole.assign(n, 0.0);
+    p.terms = cs.d.c.size();
+    p.summed_on = sums_on.describe();
+  }
+
+  // The peaked parts: one set of nodes per γ, shared by every channel and kernel; the
+  // angles are independent, so they are shared out among the hardware threads.
+  const double h_tol = kAzimuthShare * options.tolerance * kSignificantFraction * 2 * M_PI *
+                       normal_transmittance(eta);
+  auto peaked_at = [&](std::size_t i) {
+    const std::vector<ThetaNode> nodes = theta_nodes(eta, angles_deg[i] * kDegree, width, h_tol);
+    for (std::size_t ch = 0; ch < out.size(); ++ch) {
+      LitProfile& p = out[ch];
+      const MediumQuantities& q = p.quantities;
+      const double scale = q.albedo * radius_mm * radius_mm;
+      const QuadratureValue free = integrate_kernel(nodes, [&](const SurfacePoint& sp) {
+        return kInv4Pi * free_space_term(q, geometry[ch], sp);
+      });
+      const QuadratureValue dip = integrate_kernel(
+          nodes, [&](const SurfacePoint& sp) { return sphere_dipole(q, radius_mm, sp); });
+      const QuadratureValue chord = integrate_kernel(
+          nodes, [&](const SurfacePoint& sp) { return chord_dipole(q, radius_mm, sp); });
+      p.exact[i] += scale * free.value;
+      p.exact_error[i] += scale * free.error + 16 * kEps * std::fabs(p.exact[i]);
+      p.dipole[i] = scale * dip.value;
+      p.chord_dipole[i] = scale * chord.value;
+    }
+  };
+  parallel_for(n, peaked_at, options.cancel);
+  for (LitProfile& p : out) {
+    p.peak = 0;
+    for (double b : p.exact) p.peak = std::max(p.peak, b);
+  }
+  return out;
+}
+
+LitProfile lit_profile(const Medium& medium, double radius_mm,
+                       const std::vector<double>& angles_deg, const LitOptions& options) {
+  return lit_profiles({medium}, radius_mm, angles_deg, options).front();
+}
+
+std::vector<double> lit_table_angles_deg(const std::vector<Medium>& channels,
+                                         double radius_mm, std::size_t base) {
+  base = std::max<std::size_t>(base, 2);
+  std::vector<double> angles;
+  for (std::size_t i = 0; i < base; ++i) angles.push_back(180.0 * i / (base - 1));
+  if (!std::isinf(radius_mm)) {
+    // Around the terminator B changes on the scale of the dipole's depth, (z0 + 2zb)/R0.
+    double width_deg = 180;
+    for (const Medium& m : channels) {
+      const MediumQuantities q = derive(m);
+      width_deg = std::min(width_deg, (q.z0_mm + 2 * q.zb_mm) / radius_mm / kDegree);
+    }
+    constexpr int kTerminatorSamples = 48;
+    const double span = std::min(30.0, 8 * width_deg);
+    for (int i = -kTerminatorSamples; i <= kTerminatorSamples; ++i) {
+      const double x = static_cast<double>(i) / kTerminatorSamples;
+      angles.push_back(90 + span * x * std::fabs(x));  // denser at 90°
+    }
+  }
+  std::sort(angles.begin(), angles.end());
+  angles.erase(std::unique(angles.begin(), angles.end(),
+                           [](double a, double b) { return std::fabs(a - b) < 1e-12; }),
+               angles.end());
+  return angles;
+}
+
+}  // namespace sss

@@ -1,0 +1,89 @@
+// A sphere under a distant collimated light (issue #11, PHYSICS.md §7): the exitance
+// B(γ)/E0 at a surface point whose outward normal makes the angle γ with the direction
+// towards the light (0° faces it, 90° is the terminator, 180° the dark pole).
+//
+//   B(γ)/E0 = α' R0² ∫ R(θ(x_i, x_o)) Ft(η, μ_i) max(μ_i, 0) dΩ_i
+//
+// R the per-unit-source kernel of the model (the `profile` command's `exact`, `dipole` or
+// `chord_dipole` column, mm^-2), Ft the unpolarised Fresnel transmittance from air into η.
+// Dimensionless: exitance per unit irradiance on a plane facing the light.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "medium.h"
+
+namespace sss {
+
+// 1 − unpolarised Fresnel reflectance from index 1 into index η at incidence cosine μ in
+// [0, 1] (exact Fresnel equations, not Schlick); 0 at μ = 0.
+double fresnel_transmittance_in(double eta, double mu);
+
+// The clamped, Fresnel-weighted cosine h(μ) = μ Ft(η, μ) for μ > 0, else 0.
+double entering_power_density(double eta, double mu);
+
+struct LitOptions {
+  // Target relative accuracy where B ≥ 1e-3 of its maximum (the contract is 1e-6): the
+  // absolute target is tolerance × 1e-3 of the flat surface's peak.
+  double tolerance = 1e-7;
+  // Checked between channels and stages: when set, the call throws Cancelled.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct LitProfile {
+  MediumQuantities quantities;
+  double radius_mm = 0;                 // +inf: the half-space (every column is `local`)
+  std::vector<double> angle_deg;        // γ, in [0, 180]
+  std::vector<double> exact;            // B/E0 with the exact sphere kernel
+  std::vector<double> exact_error;      // estimated bound on |exact − true|
+  std::vector<double> dipole;           // the paper's dipole on the sphere (3-D distances)
+  std::vector<double> chord_dipole;     // the planar dipole at the chord distance
+  std::vector<double> local;            // Ft(cos γ) max(cos γ, 0) × Jensen's total R_d
+  std::size_t terms = 0;                // Legendre terms of the correction series
+  std::string summed_on;                // where the correction series was summed
+  double peak = 0;                      // max of `exact` over the angles computed
+
+  // exact is meaningful where it exceeds its error estimate (far past the terminator of a
+  // large sphere it is a sum of terms many decades larger than itself).
+  bool significant(std::size_t i) const { return exact[i] > exact_error[i]; }
+};
+
+// Validates every input (ParameterError names the first bad one): media (one η for all
+// channels), radius as for `profile`, angles in [0, 180] degrees. The correction series'
+// Legendre sums of every channel go to `summer` in one call (the CPU when null).
+class SeriesSummer;
+std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double radius_mm,
+                                     const std::vector<double>& angles_deg,
+                                     const LitOptions& options = {},
+                                     SeriesSummer* summer = nullptr);
+LitProfile lit_profile(const Medium& medium, double radius_mm,
+                       const std::vector<double>& angles_deg, const LitOptions& options = {});
+
+// The building blocks, for tests and for other kernels.
+//
+// Funk–Hecke moments e_m = 2π ∫₀¹ h(t) P_m(t) dt for m < terms (kept per η): the clamped,
+// Fresnel-weighted cosine seen by a zonal kernel Σ a_m P_m gives Σ a_m e_m P_m(cos γ).
+std::vector<double> entering_power_moments(double eta, std::size_t terms);
+
+// ∫ K(θ) H(γ, θ) sin θ dθ with H(γ, θ) = ∫₀^{2π} h(μ_i) dφ: a kernel K of the angle θ
+// between entry and exit point, decreasing and peaked at θ = 0 on the angular scale
+// `width_rad`, integrated against the entering power, (1/R0²) ∫ K h dA_i; with the
+// quadrature's error estimate.
+struct KernelIntegral {
+  double value = 0, error = 0;
+};
+KernelIntegral lit_kernel_integral(const std::function<double(double theta_rad)>& kernel,
+                                   double eta, double gamma_deg, double width_rad,
+                                   double tolerance = 1e-9);  // relative to H's scale
+
+// Angles (degrees, increasing, 0 and 180 included) at which a table of B(γ) is linear-
+// interpolation accurate for these channels: `base` uniform samples plus samples
+// concentrated around the terminator on the kernels' angular scale (z0 + 2zb)/R0.
+std::vector<double> lit_table_angles_deg(const std::vector<Medium>& channels,
+                                         double radius_mm, std::size_t base = 181);
+
+}  // namespace sss

@@ -1,0 +1,74 @@
+#include "quadrature.h"
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+
+namespace sss {
+
+const QuadratureRule& gauss_legendre(std::size_t n) {
+  static std::mutex mutex;
+  static std::map<std::size_t, std::unique_ptr<QuadratureRule>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[n];
+  if (slot) return *slot;
+  auto rule = std::make_unique<QuadratureRule>();
+  rule->node.resize(n);
+  rule->weight.resize(n);
+  for (std::size_t i = 0; i < (n + 1) / 2; ++i) {
+    // Tricomi's approximation of the i-th largest root, then Newton on P_n.
+    const double nd = static_cast<double>(n);
+    double x = (1 - (nd - 1) / (8 * nd * nd * nd)) * std::cos(M_PI * (i + 0.75) / (nd + 0.5));
+    double dp = 1;
+    for (int iteration = 0; iteration < 100; ++iteration) {
+      double p0 = 1, p1 = x;
+      for (std::size_t k = 2; k <= n; ++k) {
+        const double p2 = ((2.0 * k - 1) * x * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      const double pn = n == 0 ? 1 : (n == 1 ? x : p1), pn1 = n == 1 ? 1 : p0;
+      dp = nd * (x * pn - pn1) / (x * x - 1);  // P_n' from P_n and P_{n−1}
+      const double step = pn / dp;
+      x -= step;
+      if (std::fabs(step) <= 1e-17) break;
+    }
+    const double w = 2 / ((1 - x * x) * dp * dp);
+    rule->node[n - 1 - i] = x;
+    rule->node[i] = -x;
+    rule->weight[n - 1 - i] = rule->weight[i] = w;
+  }
+  if (n % 2 == 1) rule->node[n / 2] = 0;  // exactly
+  slot = std::move(rule);
+  return *slot;
+}
+
+const KronrodRule& gauss_kronrod_15() {
+  // QUADPACK qk15: abscissae and weights for the positive half; the 7-point Gauss nodes
+  // are the odd-indexed Kronrod nodes.
+  static const KronrodRule rule = [] {
+    const double x[8] = {0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+                         0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+                         0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+                         0.207784955007898467600689403773245, 0.0};
+    const double wk[8] = {0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+                          0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+                          0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+                          0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
+    const double wg[4] = {0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+                          0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+    KronrodRule r{};
+    for (int i = 0; i < 8; ++i) {
+      const double g = (i % 2 == 1) ? wg[i / 2] : 0.0;
+      r.node[i] = -x[i];
+      r.node[14 - i] = x[i];
+      r.kronrod_weight[i] = r.kronrod_weight[14 - i] = wk[i];
+      r.gauss_weight[i] = r.gauss_weight[14 - i] = g;
+    }
+    return r;
+  }();
+  return rule;
+}
+
+}  // namespace sss

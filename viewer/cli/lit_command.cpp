@@ -1,0 +1,159 @@
+// sss-explorer lit: the sphere under a distant light, B(γ)/E0 against the angle from the
+// light, exact beside the dipoles and the flat-surface value, as CSV.
+#include <sstream>
+
+#include "arguments.h"
+#include "command_support.h"
+#include "commands.h"
+#include "lighting/distant_light.h"
+#include "parameter_error.h"
+
+namespace sss::cli {
+
+const char* const kLitHelp = R"(NAME
+    sss-explorer lit - a sphere under a distant light: exitance against the angle from it
+
+SYNOPSIS
+    sss-explorer lit --sigma-s S --sigma-a A --radius R [--eta E]
+                     (--angles a1,a2,... | --samples N)
+                     [--material NAME --channel r|g|b] [--tolerance T]
+                     [--backend cpu|opencl] [--precision double|float] [--device N]
+
+DESCRIPTION
+    A sphere of radius R lit by a distant collimated light of irradiance E0 (on a plane
+    facing the light). Power enters at a surface point at E0 max(mu, 0) Ft(eta, mu) per
+    unit area (mu the cosine between its normal and the light, Ft the exact unpolarised
+    Fresnel transmittance from air into eta), as a diffusion source of strength alpha'
+    at depth z0 under it, as for the pencil beam. At the exit point x_o,
+        B(gamma)/E0 = alpha' R0^2 Int R(theta(x_i, x_o)) Ft(mu_i) max(mu_i, 0) dOmega_i
+    with R the per-unit-source kernel of `sss-explorer profile` and gamma the angle
+    between x_o's normal and the direction towards the light: 0 faces the light, 90 is
+    the terminator, 180 the dark pole.
+
+    The correction series of the exact kernel is integrated by Funk-Hecke (its Legendre
+    coefficients times the moments of the clamped, Fresnel-weighted cosine); the free
+    term and the dipoles, peaked within a few z0 of the entry point, by Gauss-Kronrod
+    quadrature in angle space with breaks where the lit part of the circle of entry
+    points starts and stops.
+
+OPTIONS
+    --sigma-s, --sigma-a, --eta, --radius, --material, --channel
+                       as for `sss-explorer profile` (radius 'inf': the flat surface,
+                       where every column is `local`)
+    --angles LIST      comma-separated angles gamma, degrees, each in [0, 180]
+    --samples N        N evenly spaced angles from 0 to 180 (2 <= N <= 100000)
+    --tolerance T      relative accuracy where B is at least 1e-3 of its peak, in
+                       [1e-12, 1e-3]; default 1e-7 (the absolute target is T x 1e-3 of
+                       the flat surface's peak)
+    --backend, --precision, --device
+                       where the correction series is summed, as for `profile`
+    --help             this text
+
+OUTPUT
+    CSV on stdout, '#' lines first: the command, the parameters, the light, the units,
+    the series. Columns:
+      angle_deg     gamma, degrees
+      exact         B/E0 with the exact sphere kernel
+      dipole        B/E0 with the paper's dipole on the sphere (3-D distances)
+      chord_dipole  B/E0 with the planar dipole at the chord distance (renderers)
+      local         Ft(cos gamma) max(cos gamma, 0) x Jensen's total diffuse reflectance
+                    of the half-space: the flat-surface value, with no spread
+      exact_error   estimated bound on |exact - true value|
+      exact_status  ok, or below_error where exact does not exceed exact_error
+    All are exitance per unit irradiance, dimensionless, with alpha' and the entry's
+    Fresnel transmittance included and no exit factor (the radiance of a Lambertian
+    exit is B E0 / pi).
+
+EXIT STATUS
+    0 on success; 2 on invalid input, with a message on stderr naming the parameter, its
+    value and the valid range, and nothing on stdout; 1 when the computation fails.
+)";
+
+namespace {
+
+const std::vector<std::string> kValueOptions = {
+    "sigma-s", "sigma-a", "eta",       "radius", "angles",   "samples",
+    "material", "channel", "backend", "precision", "device", "tolerance"};
+
+struct ResolvedLit {
+  ResolvedMedium medium;
+  std::vector<double> angles;
+  LitOptions options;
+  ResolvedBackend backend;
+};
+
+ResolvedLit resolve(const Arguments& a) {
+  ResolvedLit r;
+  r.medium = resolve_medium(a);
+  r.backend = resolve_backend(a);
+  if (const auto t = a.number("tolerance")) r.options.tolerance = *t;
+  require_in_range("tolerance", r.options.tolerance, 1e-12, 1e-3, "");
+  const bool listed = a.has("angles"), sampled = a.has("samples");
+  if (listed == sampled) throw UsageError("give either --angles or --samples");
+  if (listed) {
+    r.angles = a.number_list("angles");
+    for (double g : r.angles) require_in_range("angle", g, 0.0, 180.0, "deg");
+  } else {
+    const auto n = *a.integer("samples");
+    if (n < 2 || n > 100000)
+      throw ParameterError("samples", static_cast<double>(n), "[2, 100000]", "");
+    for (long long i = 0; i < n; ++i)
+      r.angles.push_back(i == n - 1 ? 180.0 : 180.0 * static_cast<double>(i) / double(n - 1));
+  }
+  return r;
+}
+
+void write_lit(const std::vector<std::string>& args, const ResolvedLit& r, const LitProfile& p,
+               std::ostream& out) {
+  out << "# sss-explorer lit: a sphere under a distant light, the exact diffusion solution"
+         " (arXiv 1010.2623) beside the dipole [JMLH01]\n";
+  out << "# command: sss-explorer lit " << quote_command_line(args) << "\n";
+  write_medium_lines(r.medium, p.quantities, out);
+  out << "# light: distant and collimated; angle_deg = gamma between the surface normal and"
+         " the direction towards the light (0 faces it, 90 terminator, 180 dark pole)\n";
+  out << "# units: B/E0, exitance per unit irradiance on a plane facing the light,"
+         " dimensionless; alpha' and the entry's exact Fresnel transmittance included, no exit"
+         " factor\n";
+  out << "# series: correction summed on " << p.summed_on << "; terms=" << p.terms
+      << ", tolerance=" << format_number(r.options.tolerance)
+      << " (relative, where B >= 1e-3 of its peak)\n";
+  std::size_t unresolved = 0;
+  for (std::size_t i = 0; i < p.exact.size(); ++i) unresolved += !p.significant(i);
+  out << "# below_error samples: " << unresolved << " of " << p.exact.size() << "\n";
+  out << "angle_deg,exact,dipole,chord_dipole,local,exact_error,exact_status\n";
+  for (std::size_t i = 0; i < p.exact.size(); ++i) {
+    out << csv_number(p.angle_deg[i]) << ',' << csv_number(p.exact[i]) << ','
+        << csv_number(p.dipole[i]) << ',' << csv_number(p.chord_dipole[i]) << ','
+        << csv_number(p.local[i]) << ',' << csv_number(p.exact_error[i]) << ','
+        << (p.significant(i) ? "ok" : "below_error") << '\n';
+  }
+}
+
+}  // namespace
+
+int run_lit(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return guarded("lit", err, [&] {
+    const Arguments a(args, kValueOptions, {"help"});
+    if (a.has("help")) {
+      out << kLitHelp;
+      return 0;
+    }
+    const ResolvedLit r = resolve(a);
+    const auto summer =
+        choose_summer("lit", r.backend.backend, r.backend.precision, r.backend.device, err);
+    const LitProfile p =
+        lit_profiles({r.medium.medium}, r.medium.radius_mm, r.angles, r.options, summer.get())
+            .front();
+    std::ostringstream buffer;  // nothing reaches stdout unless everything succeeded
+    write_lit(args, r, p, buffer);
+    out << buffer.str();
+    out.flush();
+    if (!out) {
+      err << "sss-explorer lit: cannot write the output\n";
+      return 1;
+    }
+    return 0;
+  });
+}
+
+}  // namespace sss::cli
