@@ -159,42 +159,79 @@ constexpr int kAzimuthMaxDepth = 12;
 
 using QuadratureValue = KernelIntegral;
 
-// 2 ∫_a^b h(A + B cos φ) dφ, bisected until the Kronrod–Gauss difference is below tol.
-void azimuth_panel(double eta, double A, double B, double a, double b, double tol, int depth,
-                   QuadratureValue& out) {
+// 2 ∫_a^b h(A + B cos φ) dφ, bisected until QUADPACK's estimate is below tol (at most
+// 2^12 panels deep). The nodes' cosines by angle addition, from the 8 distinct |half·x_i|.
+void adaptive_kronrod_cosine(double eta, double A, double B, double a, double b, double tol,
+                             int depth, QuadratureValue& out) {
   const KronrodRule& rule = gauss_kronrod_15();
   const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
-  double kronrod = 0, gauss = 0;
-  for (int i = 0; i < 15; ++i) {
-    const double f = entering_power_density(eta, A + B * std::cos(mid + half * rule.node[i]));
-    kronrod += rule.kronrod_weight[i] * f;
-    gauss += rule.gauss_weight[i] * f;
+  const double cos_mid = std::cos(mid), sin_mid = std::sin(mid);
+  double f[15];
+  for (int i = 0; i < 8; ++i) {  // node[i] = −node[14 − i] ≤ 0
+    const double offset = half * rule.node[14 - i];
+    const double c = std::cos(offset), s = std::sin(offset);
+    f[i] = 2 * entering_power_density(eta, A + B * (cos_mid * c + sin_mid * s));
+    f[14 - i] = 2 * entering_power_density(eta, A + B * (cos_mid * c - sin_mid * s));
   }
-  kronrod *= 2 * half;
-  gauss *= 2 * half;
-  const double error = std::fabs(kronrod - gauss);
-  if (error <= tol || depth >= kAzimuthMaxDepth) {
-    out.value += kronrod;
-    out.error += error;
+  const PanelEstimate panel = kronrod_panel(f, half);
+  if (panel.error <= tol || depth >= kAzimuthMaxDepth) {
+    out.value += panel.value;
+    out.error += panel.error;
     return;
   }
-  azimuth_panel(eta, A, B, a, mid, 0.5 * tol, depth + 1, out);
-  azimuth_panel(eta, A, B, mid, b, 0.5 * tol, depth + 1, out);
+  adaptive_kronrod_cosine(eta, A, B, a, mid, 0.5 * tol, depth + 1, out);
+  adaptive_kronrod_cosine(eta, A, B, mid, b, 0.5 * tol, depth + 1, out);
 }
 
+// The whole circle lit: h(A + B cos φ) is smooth and periodic, where the trapezoid rule
+// converges geometrically; nodes kπ/n doubling from n = 4 to 64 reuse the previous ones,
+// and |T_2n − T_n| (far above T_2n's own error) is the estimate. Returns false if 64 do
+// not reach tol.
+constexpr int kTrapezoidMax = 64;
+
+bool azimuth_trapezoid(double eta, double A, double B, double tol, QuadratureValue& out) {
+  static const std::vector<double> cosine = [] {
+    std::vector<double> c(kTrapezoidMax + 1);
+    for (int k = 0; k <= kTrapezoidMax; ++k) c[k] = std::cos(M_PI * k / kTrapezoidMax);
+    return c;
+  }();
+  auto f = [&](int k) { return entering_power_density(eta, A + B * cosine[k]); };
+  double sum = 0.5 * (f(0) + f(kTrapezoidMax));
+  int stride = kTrapezoidMax / 4;
+  for (int k = stride; k < kTrapezoidMax; k += stride) sum += f(k);
+  double previous = 2 * M_PI / 4 * sum;  // 2 ∫₀^π = (2π/n) Σ'
+  for (int n = 8; n <= kTrapezoidMax; n *= 2) {
+    stride /= 2;
+    for (int k = stride; k < kTrapezoidMax; k += 2 * stride) sum += f(k);
+    const double current = 2 * M_PI / n * sum;
+    const double error = std::fabs(current - previous);
+    if (error <= tol) {
+      out.value = current;
+      out.error = error;
+      return true;
+    }
+    previous = current;
+  }
+  return false;
+}
+
+// H = 2 ∫₀^{φ0} h(A + B cos φ) dφ with A = cos γ cos θ, B = sin γ sin θ.
 QuadratureValue azimuth_integral(double eta, double gamma, double theta, double tol) {
   const double A = std::cos(gamma) * std::cos(theta), B = std::sin(gamma) * std::sin(theta);
   QuadratureValue out;
   if (A + B <= 0) return out;  // the whole circle is unlit
-  if (B <= 0 || A - B >= 0) {  // the whole circle is lit
-    if (B <= 0) {
-      out.value = 2 * M_PI * entering_power_density(eta, A);
-      return out;
-    }
-    azimuth_panel(eta, A, B, 0, M_PI, tol, 0, out);
+  if (B <= 0) {
+    out.value = 2 * M_PI * entering_power_density(eta, A);
     return out;
   }
-  azimuth_panel(eta, A, B, 0, std::acos(-A / B), tol, 0, out);
+  if (A - B >= 0) {  // the whole circle is lit
+    if (azimuth_trapezoid(eta, A, B, tol, out)) return out;
+    adaptive_kronrod_cosine(eta, A, B, 0, M_PI, tol, 0, out);
+    return out;
+  }
+  // Part lit: φ ∈ [0, φ0], cos φ0 = −A/B; the nodes' cosines by angle addition from the
+  // panel's midpoint (8 sincos for 15 nodes).
+  adaptive_kronrod_cosine(eta, A, B, 0, std::acos(-A / B), tol, 0, out);
   return out;
 }
 
@@ -221,21 +258,25 @@ void graded_edges(double a, double b, double da, double db, std::vector<double>&
   }
 }
 
-// Finest panel near a break: the kernel's angular width near the peak, 1e-3 rad elsewhere
-// (H is then like |θ − θk|^{3/2} or smoother, and its innermost panel's share is ~1e-14).
+// Finest panel near a break: the kernel's angular width near the peak, kBreakPanel rad
+// elsewhere. H is like |θ − θk|^{3/2} (η = 1) or smoother there, and QUADPACK's estimate
+// of the innermost panel covers it; 1e-2 rad keeps a constant kernel's integral within
+// 1e-11 at η = 1 (tests) and costs a quarter less than 1e-3 (0.1 rad does not hold it).
+constexpr double kBreakPanel = 1e-2;
+
 double break_resolution(double theta_break, double width) {
-  return std::min(1e-3, 0.25 * std::max(width, theta_break));
+  return std::min(kBreakPanel, 0.25 * std::max(width, theta_break));
 }
 
-struct ThetaNode {
-  SurfacePoint point;
-  double kronrod;  // α'-free quadrature weight: Kronrod weight · sin θ · H
-  double gauss;    // the embedded Gauss weight · sin θ · H (zero off its nodes)
-  double azimuth_error;  // Kronrod weight · sin θ · (error of H)
-  std::size_t panel;
+// The θ nodes of one γ: 15 per Kronrod panel, in panel order.
+struct ThetaNodes {
+  std::vector<SurfacePoint> point;
+  std::vector<double> lit;        // sin θ · H(γ, θ)
+  std::vector<double> lit_error;  // sin θ · (error of H), times the Kronrod weight · half
+  std::vector<double> half;       // per panel
 };
 
-std::vector<ThetaNode> theta_nodes(double eta, double gamma, double width, double h_tol) {
+ThetaNodes theta_nodes(double eta, double gamma, double width, double h_tol) {
   // The circle of entry points at θ is lit somewhere for |γ − θ| < 90° and everywhere for
   // γ + θ < 90° or γ + θ > 270°: breaks at the ends and where the clamp starts or stops.
   const double lo = std::max(0.0, gamma - 0.5 * M_PI), hi = std::min(M_PI, gamma + 0.5 * M_PI);
@@ -253,44 +294,43 @@ std::vector<ThetaNode> theta_nodes(double eta, double gamma, double width, doubl
     graded_edges(a, b, da, db, edges);
   }
   const KronrodRule& rule = gauss_kronrod_15();
-  std::vector<ThetaNode> nodes;
+  ThetaNodes nodes;
   for (std::size_t p = 0; p + 1 < edges.size(); ++p) {
     const double a = edges[p], b = edges[p + 1];
     if (!(b > a)) continue;
     const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+    nodes.half.push_back(half);
     for (int i = 0; i < 15; ++i) {
       const double theta = mid + half * rule.node[i];
       const QuadratureValue H = azimuth_integral(eta, gamma, theta, h_tol);
-      const double s = half * std::sin(theta);
-      nodes.push_back({point_at(theta), s * rule.kronrod_weight[i] * H.value,
-                       s * rule.gauss_weight[i] * H.value, s * rule.kronrod_weight[i] * H.error,
-                       p});
+      const double s = std::sin(theta);
+      nodes.point.push_back(point_at(theta));
+      nodes.lit.push_back(s * H.value);
+      nodes.lit_error.push_back(s * H.error * half * rule.kronrod_weight[i]);
     }
   }
   return nodes;
 }
 
-// One kernel integrated over the nodes of one γ: value, and the Kronrod–Gauss differences
-// of each panel plus the azimuthal errors, as the quadrature error estimate.
+// One kernel integrated over the nodes of one γ: value, and QUADPACK's estimate of each
+// panel plus the azimuthal errors, as the quadrature error estimate.
 template <class Kernel>
-QuadratureValue integrate_kernel(const std::vector<ThetaNode>& nodes, const Kernel& kernel) {
+QuadratureValue integrate_kernel(const ThetaNodes& nodes, const Kernel& kernel) {
   QuadratureValue out;
-  double panel_difference = 0;
-  std::size_t panel = nodes.empty() ? 0 : nodes.front().panel;
-  for (const ThetaNode& n : nodes) {
-    if (n.panel != panel) {
-      out.error += std::fabs(panel_difference);
-      panel_difference = 0;
-      panel = n.panel;
+  double f[15];
+  for (std::size_t p = 0; p < nodes.half.size(); ++p) {
+    for (int i = 0; i < 15; ++i) {
+      const std::size_t j = 15 * p + i;
+      const double k = kernel(nodes.point[j]);
+      f[i] = nodes.lit[j] * k;
+      out.error += nodes.lit_error[j] * k;
     }
-    const double k = kernel(n.point);
-    out.value += n.kronrod * k;
-    panel_difference += (n.kronrod - n.gauss) * k;
-    out.error += n.azimuth_error * k;
+    const PanelEstimate panel = kronrod_panel(f, nodes.half[p]);
+    out.value += panel.value;
+    out.error += panel.error;
   }
-  out.error += std::fabs(panel_difference);
-  // Rounding of the sum itself: one per node, relative to the value (all terms ≥ 0).
-  out.error += kEps * static_cast<double>(nodes.size()) * out.value;
+  // Rounding of the sum itself: one per panel, relative to the value (all terms ≥ 0).
+  out.error += kEps * static_cast<double>(nodes.half.size()) * out.value;
   return out;
 }
 
@@ -494,7 +534,7 @@ std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double
   const double h_tol = kAzimuthShare * options.tolerance * kSignificantFraction * 2 * M_PI *
                        normal_transmittance(eta);
   auto peaked_at = [&](std::size_t i) {
-    const std::vector<ThetaNode> nodes = theta_nodes(eta, angles_deg[i] * kDegree, width, h_tol);
+    const ThetaNodes nodes = theta_nodes(eta, angles_deg[i] * kDegree, width, h_tol);
     for (std::size_t ch = 0; ch < out.size(); ++ch) {
       LitProfile& p = out[ch];
       const MediumQuantities& q = p.quantities;

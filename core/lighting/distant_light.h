@@ -80,10 +80,11 @@ KernelIntegral lit_kernel_integral(const std::function<double(double theta_rad)>
                                    double eta, double gamma_deg, double width_rad,
                                    double tolerance = 1e-9);  // relative to H's scale
 
-// Angles (degrees, increasing, 0 and 180 included) at which a table of B(γ) is linear-
-// interpolation accurate for these channels: `base` uniform samples plus samples
-// concentrated around the terminator on the kernels' angular scale (z0 + 2zb)/R0.
+// Angles (degrees, increasing, 0 and 180 included) for a table of B(γ) that is looked up
+// with linear interpolation: `base` uniform samples (91: every 2°, where B is smooth and
+// the interpolation error is ~(Δγ)²B''/8 ≈ 2e-4 of B) plus 97 concentrated around the
+// terminator on the kernels' angular scale (z0 + 2zb)/R0.
 std::vector<double> lit_table_angles_deg(const std::vector<Medium>& channels,
-                                         double radius_mm, std::size_t base = 181);
+                                         double radius_mm, std::size_t base = 91);
 
 }  // namespace sss

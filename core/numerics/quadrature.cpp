@@ -1,5 +1,7 @@
 #include "quadrature.h"
 
+#include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -69,6 +71,29 @@ const KronrodRule& gauss_kronrod_15() {
     return r;
   }();
   return rule;
+}
+
+PanelEstimate kronrod_panel(const double* f, double half) {
+  const KronrodRule& rule = gauss_kronrod_15();
+  double kronrod = 0, gauss = 0, absolute = 0;
+  for (int i = 0; i < 15; ++i) {
+    kronrod += rule.kronrod_weight[i] * f[i];
+    gauss += rule.gauss_weight[i] * f[i];
+    absolute += rule.kronrod_weight[i] * std::fabs(f[i]);
+  }
+  const double mean = 0.5 * kronrod;
+  double variation = 0;
+  for (int i = 0; i < 15; ++i) variation += rule.kronrod_weight[i] * std::fabs(f[i] - mean);
+  PanelEstimate out;
+  out.value = kronrod * half;
+  double error = std::fabs(kronrod - gauss) * half;
+  variation *= half;
+  if (variation != 0 && error != 0) {
+    const double r = 200 * error / variation;
+    error = variation * std::min(1.0, r * std::sqrt(r));
+  }
+  out.error = std::max(error, 50 * DBL_EPSILON * absolute * half);
+  return out;
 }
 
 }  // namespace sss

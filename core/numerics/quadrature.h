@@ -23,4 +23,14 @@ struct KronrodRule {
 };
 const KronrodRule& gauss_kronrod_15();
 
+// One 15-point Kronrod panel: its value and QUADPACK's error estimate (qk15): the
+// Kronrod–Gauss difference, scaled by (200·difference/variation)^1.5 when that is smaller
+// than 1 (the difference bounds the Gauss rule's error; the Kronrod rule's is far
+// smaller on smooth integrands), and never below 50 ε of the integral of |f|.
+struct PanelEstimate {
+  double value = 0, error = 0;
+};
+// f[i] at the rule's nodes mapped to a panel of half-width `half`.
+PanelEstimate kronrod_panel(const double* f, double half);
+
 }  // namespace sss
