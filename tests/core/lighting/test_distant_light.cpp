@@ -12,6 +12,7 @@
 #include "numerics/quadrature.h"
 #include "parameter_error.h"
 #include "sphere_profile.h"
+#include "lit_reference.h"
 #include "tolerances.h"
 
 using namespace sss;
@@ -297,4 +298,35 @@ TEST_CASE("lit refuses bad input, naming the parameter", "[lighting]") {
   CHECK(parameter_of([&] { lit_profile({1, 0.01, 2.5}, 10, {0}); }) == "eta");
   CHECK(parameter_of([&] { lit_profiles({m, {1, 0.01, 1.4}}, 10, {0}); }) == "eta");
   CHECK(parameter_of([&] { lit_profile(m, 10, {0}, {1e-20}); }) == "tolerance");
+}
+
+TEST_CASE("lit agrees with the independent light-centred quadrature", "[lighting][reference]") {
+  const auto cases = test::load_lit_reference(test::default_lit_reference_path());
+  REQUIRE(cases.size() >= 6);
+  for (const test::LitReferenceCase& c : cases) {
+    const LitProfile p = lit_profile(c.medium, c.radius_mm, c.angle_deg);
+    double peak = 0;
+    for (double v : c.exact)
+      if (!std::isnan(v)) peak = std::max(peak, v);
+    std::size_t scored = 0;
+    for (std::size_t i = 0; i < c.angle_deg.size(); ++i) {
+      INFO(c.name << " gamma " << c.angle_deg[i]);
+      // Rows the generator itself resolves to 1e-8 or better, where B is at least 1e-3 of
+      // its peak: issue #11's contract there is 1e-6 relative (lit's own target 1e-7).
+      if (!(c.estimated_relative_error[i] <= 1e-8)) continue;
+      const std::vector<std::pair<double, double>> columns = {
+          {c.exact[i], p.exact[i]}, {c.dipole[i], p.dipole[i]},
+          {c.chord_dipole[i], p.chord_dipole[i]}, {c.local[i], p.local[i]}};
+      for (const auto& [reference, value] : columns) {
+        if (std::isnan(reference) || reference < 1e-3 * peak) continue;
+        CHECK(std::fabs(value - reference) <= 1e-6 * reference);
+        ++scored;
+      }
+      // The error estimate is honest where the reference is far more accurate than it.
+      if (!std::isnan(c.exact[i]))
+        CHECK(std::fabs(p.exact[i] - c.exact[i]) <=
+              p.exact_error[i] + 2 * c.estimated_relative_error[i] * c.exact[i]);
+    }
+    CHECK(scored >= c.angle_deg.size());
+  }
 }
