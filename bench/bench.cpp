@@ -4,8 +4,11 @@
 //  - the double path's error against the mpmath reference table;
 //  - OpenCL: the sum kernel's GFLOP/s per core against the CPU core's, the kernel shape
 //    sweep, and whole 3-channel profiles, first call (cold) and steady state.
+//  - the lit sphere: the B(γ) table per parameter change, and its accuracy against the
+//    independent reference.
 // With --readme FILE it rewrites the sections between <!-- NAME:begin --> and
-// <!-- NAME:end --> for NAME = core-bench, core-accuracy, opencl-bench, ui-latency, mc-bench.
+// <!-- NAME:end --> for NAME = core-bench, core-accuracy, opencl-bench, ui-latency, mc-bench,
+// lit-bench, lit-accuracy.
 // Speed against error, with the naive baseline, is `sss-explorer bench`.
 #include <algorithm>
 #include <chrono>
@@ -22,6 +25,9 @@
 #include "geometry.h"
 #include "reference_table.h"
 #include "legendre_sum.h"
+#include "lighting/distant_light.h"
+#include "lit_reference.h"
+#include "materials.h"
 #include <imgui.h>
 
 #include "app/explorer_app.h"
@@ -443,6 +449,85 @@ std::string mc_table(int runs) {
   return md.str();
 }
 
+// ---- the lit sphere ------------------------------------------------------------------------
+
+// The B(γ) table the explorer computes per parameter change: Skin1 RGB, every channel and
+// every model (exact, dipole, chord dipole, local), at the angles of lit_table_angles_deg.
+std::string lit_table(int runs) {
+  const sss::Material& skin = *sss::find_material("Skin1");
+  std::vector<sss::Medium> rgb;
+  for (int c = 0; c < 3; ++c) rgb.push_back(skin.channel(c));
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  std::ostringstream md;
+  md << "The lit sphere's B(γ) table, Skin1 RGB (3 channels; exact, dipole, chord dipole and "
+        "local each), at `lit_table_angles_deg` (91 uniform angles and 97 around the "
+        "terminator), on the CPU with " << threads << " threads. *First*: the first call in "
+        "the process, which also computes the Funk–Hecke moments e_m for this η; *median*: "
+        "later calls (a parameter change that keeps η), median of " << runs << ".\n\n"
+        "| R0 (mm) | angles | terms | tolerance | first (ms) | median (ms) | max error estimate / peak |\n"
+        "|---:|---:|---:|---:|---:|---:|---:|\n";
+  char line[256];
+  for (double tolerance : {1e-7, 1e-4}) {
+    for (double radius : {10.0, 100.0, 1000.0, 10000.0}) {
+      const std::vector<double> angles = sss::lit_table_angles_deg(rgb, radius);
+      sss::LitOptions options;
+      options.tolerance = tolerance;
+      std::vector<sss::LitProfile> result;
+      const auto start = Clock::now();
+      result = sss::lit_profiles(rgb, radius, angles, options);
+      const double first = std::chrono::duration<double>(Clock::now() - start).count();
+      const int n = radius >= 1e4 ? std::max(3, runs / 4) : runs;
+      const double median = median_seconds(n, [&] { result = sss::lit_profiles(rgb, radius, angles, options); });
+      double worst = 0;
+      std::size_t terms = 0;
+      for (const sss::LitProfile& p : result) {
+        terms = std::max(terms, p.terms);
+        for (double e : p.exact_error) worst = std::max(worst, e / p.peak);
+      }
+      std::snprintf(line, sizeof line, "| %g | %zu | %zu | %g | %.1f | %.1f | %.1e |\n", radius,
+                    angles.size(), terms, tolerance, 1e3 * first, 1e3 * median, worst);
+      md << line;
+    }
+  }
+  return md.str();
+}
+
+// lit against tests/data/lit_reference.csv, column by column, under issue #11's contract.
+std::string lit_accuracy_table() {
+  const auto cases = sss::test::load_lit_reference(sss::test::default_lit_reference_path());
+  std::ostringstream md;
+  md << "`lit` (default tolerance 1e-7) against the independent reference "
+        "`tests/data/lit_reference.csv` (a light-centred quadrature of the mpmath kernel, "
+        "`tests/data/make_lit_reference.py`). Worst relative error where the reference is at "
+        "least 1e-3 of the case's peak and resolves itself to 1e-8 (contract ≤ 1e-6); "
+        "\"err/estimate\": worst true error of `exact` over its `exact_error` (≤ 1: honest).\n\n"
+        "| case | sigma_s' | sigma_a | eta | R0 (mm) | angles | exact | dipole | chord_dipole | local | err/estimate |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  char line[512];
+  for (const sss::test::LitReferenceCase& c : cases) {
+    const sss::LitProfile p = sss::lit_profile(c.medium, c.radius_mm, c.angle_deg);
+    double peak = 0;
+    for (double v : c.exact)
+      if (!std::isnan(v)) peak = std::max(peak, v);
+    double worst[4] = {0, 0, 0, 0}, honesty = 0;
+    for (std::size_t i = 0; i < c.angle_deg.size(); ++i) {
+      if (!(c.estimated_relative_error[i] <= 1e-8)) continue;
+      const double refs[4] = {c.exact[i], c.dipole[i], c.chord_dipole[i], c.local[i]};
+      const double got[4] = {p.exact[i], p.dipole[i], p.chord_dipole[i], p.local[i]};
+      for (int k = 0; k < 4; ++k)
+        if (refs[k] >= 1e-3 * peak) worst[k] = std::max(worst[k], std::fabs(got[k] - refs[k]) / refs[k]);
+      if (!std::isnan(c.exact[i]))
+        honesty = std::max(honesty, std::fabs(p.exact[i] - c.exact[i]) / p.exact_error[i]);
+    }
+    std::snprintf(line, sizeof line,
+                  "| %s | %g | %g | %g | %g | %zu | %.1e | %.1e | %.1e | %.1e | %.1e |\n",
+                  c.name.c_str(), c.medium.sigma_s_per_mm, c.medium.sigma_a_per_mm, c.medium.eta,
+                  c.radius_mm, c.angle_deg.size(), worst[0], worst[1], worst[2], worst[3], honesty);
+    md << line;
+  }
+  return md.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -489,6 +574,14 @@ int main(int argc, char** argv) {
   const std::string opencl_md = opencl_table(argv[0], runs);
   const std::string latency_md = latency_table(std::max(5, runs / 2));
   const std::string mc_md = mc_table(runs);
+  const std::string lit_md = lit_table(std::max(5, runs / 3));
+  std::string lit_accuracy;
+  try {
+    lit_accuracy = lit_accuracy_table();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sss-bench: no lit accuracy table: %s\n", e.what());
+    if (!readme.empty()) return 1;
+  }
   std::fputs(md.str().c_str(), stdout);
   std::fputs("\n", stdout);
   std::fputs(accuracy.c_str(), stdout);
@@ -498,6 +591,10 @@ int main(int argc, char** argv) {
   std::fputs(latency_md.c_str(), stdout);
   std::fputs("\n", stdout);
   std::fputs(mc_md.c_str(), stdout);
+  std::fputs("\n", stdout);
+  std::fputs(lit_md.c_str(), stdout);
+  std::fputs("\n", stdout);
+  std::fputs(lit_accuracy.c_str(), stdout);
   if (!readme.empty()) {
     std::ifstream in(readme);
     std::stringstream all;
@@ -507,7 +604,9 @@ int main(int argc, char** argv) {
         !sss::replace_readme_section(text, "core-accuracy", accuracy) ||
         !sss::replace_readme_section(text, "opencl-bench", opencl_md) ||
         !sss::replace_readme_section(text, "ui-latency", latency_md) ||
-        !sss::replace_readme_section(text, "mc-bench", mc_md)) {
+        !sss::replace_readme_section(text, "mc-bench", mc_md) ||
+        !sss::replace_readme_section(text, "lit-bench", lit_md) ||
+        !sss::replace_readme_section(text, "lit-accuracy", lit_accuracy)) {
       std::fprintf(stderr, "sss-bench: section markers not found in %s\n", readme.c_str());
       return 1;
     }

@@ -21,6 +21,8 @@ add_library(sss_viewer STATIC
   app/speed_accuracy.cpp
   app/speed_probe.cpp
   app/figures.cpp
+  app/figure_support.cpp
+  app/figures/terminator_figure.cpp
   app/figure_launch.cpp
   app/mc_accumulator.cpp
 )

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/figure_export.h"
+#include "app/figure_support.h"
 #include "curvature_study.h"
 #include "gl/sphere_renderer.h"
 #include "headless/plot_figure.h"
@@ -21,39 +22,7 @@
 namespace sss {
 namespace {
 
-std::string num(double v, const char* format = "%.6g") {
-  char b[48];
-  std::snprintf(b, sizeof b, format, v);
-  return b;
-}
 
-std::string percent(double ratio_minus_one) { return num(100 * ratio_minus_one, "%.3g") + "%"; }
-
-std::string medium_json(const Medium& m) {
-  return "{\"sigma_s_per_mm\": " + num(m.sigma_s_per_mm, "%.17g") +
-         ", \"sigma_a_per_mm\": " + num(m.sigma_a_per_mm, "%.17g") +
-         ", \"eta\": " + num(m.eta, "%.17g") + "}";
-}
-
-std::string medium_text(const Medium& m) {
-  return "σs' = " + format_number(m.sigma_s_per_mm) + ", σa = " +
-         format_number(m.sigma_a_per_mm) + " mm⁻¹, η = " + format_number(m.eta);
-}
-
-std::vector<double> linspace(double a, double b, int n) {
-  std::vector<double> v(n);
-  for (int i = 0; i < n; ++i) v[i] = i == n - 1 ? b : a + (b - a) * i / (n - 1);
-  return v;
-}
-
-std::vector<double> logspace(double a, double b, int n) {
-  std::vector<double> v(n);
-  for (int i = 0; i < n; ++i)
-    v[i] = i == n - 1 ? b : a * std::pow(b / a, double(i) / (n - 1));
-  return v;
-}
-
-const char* const kChannelNames[3] = {"red", "green", "blue"};
 
 // ---- paper-profiles: the paper's plot ---------------------------------------------------
 
@@ -573,8 +542,8 @@ Figure mc_validation(const FigureRequest& r) {
 
 const std::vector<std::string>& figure_names() {
   static const std::vector<std::string> names = {"paper-profiles", "paper-spheres",
-                                                 "curvature-map", "radius-threshold",
-                                                 "mc-validation"};
+                                                 "curvature-map",  "radius-threshold",
+                                                 "mc-validation",  "terminator"};
   return names;
 }
 
@@ -586,6 +555,7 @@ Figure make_figure(const FigureRequest& r) {
   if (r.name == "curvature-map") return curvature_map(r);
   if (r.name == "radius-threshold") return radius_threshold(r);
   if (r.name == "mc-validation") return mc_validation(r);
+  if (r.name == "terminator") return terminator_figure(r);
   throw std::invalid_argument("unknown figure '" + r.name + "'");
 }
 

@@ -48,6 +48,12 @@ FIGURES
                       dipole: the paper's case at R0 = 5, 10, 50 mm, Skin1 red and Marble
                       green at 10 mm, with relative differences
                       options: --photons N (default 1e6 per case) --seed K
+    terminator        a sphere under a distant light: exitance against the angle from
+                      the light, exact, dipole, the flat-surface value and photon
+                      transport for the paper's case at R0 = 5, 10, 20, 50 mm and Skin1
+                      RGB at 10 mm, with the colour across the terminator as swatches
+                      options: --sigma-s S --sigma-a A --eta E (the paper's medium)
+                               --photons N (default 1e6 per case) --seed K
     all               every figure above, with its defaults and the options that apply
 
     Every figure writes DIR/NAME.png, DIR/NAME.csv (its data; '#' lines give the
@@ -66,6 +72,7 @@ const std::map<std::string, std::set<std::string>> kFigureOptions = {
     {"curvature-map", {"material", "sigma-s", "sigma-a", "eta", "max-distance"}},
     {"radius-threshold", {"distance", "fraction"}},
     {"mc-validation", {"photons", "seed"}},
+    {"terminator", {"sigma-s", "sigma-a", "eta", "photons", "seed"}},
 };
 
 const std::map<std::string, std::string> kWhatItShows = {
@@ -85,7 +92,17 @@ const std::map<std::string, std::string> kWhatItShows = {
      "Both diffusion models against Monte Carlo photon transport, for the paper's case at "
      "three radii and for Skin1 and Marble at 1 cm: the reflectance, and each model's "
      "relative difference from the simulation."},
+    {"terminator",
+     "The sphere under ordinary light: the exitance against the angle from the light, across "
+     "the terminator where curvature shows most, each model against photon transport, and "
+     "Skin1's colour there."},
 };
+
+std::string figure_list() {
+  std::string names;
+  for (const std::string& n : figure_names()) names += n + ", ";
+  return names + "all";
+}
 
 std::vector<Medium> media_from(const Arguments& a, double default_eta) {
   const auto s = a.number_list("sigma-s"), ab = a.number_list("sigma-a");
@@ -114,15 +131,19 @@ FigureRequest request_for(const std::string& name, const Arguments& a, bool all)
   if (a.has("sigma-s") != a.has("sigma-a"))
     throw UsageError("give both --sigma-s and --sigma-a, or neither");
   const bool custom = a.has("sigma-s");
-  if (name == "paper-profiles") {
+  // paper-profiles and terminator: one medium, the paper's unless given.
+  auto paper_medium = [&] {
     if (custom) {
       const auto m = media_from(a, 1.3);
-      if (m.size() != 1) throw UsageError("paper-profiles takes one --sigma-s and one --sigma-a");
+      if (m.size() != 1) throw UsageError(name + " takes one --sigma-s and one --sigma-a");
       r.paper_medium = m[0];
     } else if (const auto eta = a.number("eta")) {
       r.paper_medium.eta = *eta;
       validate(r.paper_medium);
     }
+  };
+  if (name == "paper-profiles") {
+    paper_medium();
     if (a.has("radii")) r.radii_mm = a.number_list("radii");
     if (r.radii_mm.empty() || r.radii_mm.size() > 10)
       throw ParameterError("radii", double(r.radii_mm.size()), "[1, 10] radii", "");
@@ -166,7 +187,8 @@ FigureRequest request_for(const std::string& name, const Arguments& a, bool all)
   } else if (name == "radius-threshold") {
     r.distance_mm = a.number("distance").value_or(2);
     r.fraction = a.number("fraction").value_or(0.05);
-  } else {
+  } else {  // mc-validation, terminator
+    if (name == "terminator") paper_medium();
     const double photons = a.number("photons").value_or(1e6);
     if (!(photons >= 1e3 && photons <= 1e9 && photons == std::floor(photons)))
       throw ParameterError("photons", photons, "whole numbers in [1e3, 1e9]", "");
@@ -198,8 +220,7 @@ std::string command_for(const std::string& name, const std::vector<std::string>&
 int run_figure(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded("figure", err, [&] {
     if (args.empty())
-      throw UsageError("missing NAME (paper-profiles, paper-spheres, curvature-map, "
-                       "radius-threshold, all); see sss-explorer help figure");
+      throw UsageError("missing NAME (" + figure_list() + "); see sss-explorer help figure");
     if (args[0] == "--help" || args[0] == "help") {
       out << kFigureHelp;
       return 0;
@@ -207,9 +228,7 @@ int run_figure(const std::vector<std::string>& args, std::ostream& out, std::ost
     const std::string name = args[0];
     const bool all = name == "all";
     if (!all && !kFigureOptions.count(name))
-      throw UsageError("unknown figure '" + name +
-                       "' (paper-profiles, paper-spheres, curvature-map, radius-threshold, "
-                       "mc-validation, all)");
+      throw UsageError("unknown figure '" + name + "' (" + figure_list() + ")");
     const Arguments a(std::vector<std::string>(args.begin() + 1, args.end()),
                       {"out", "width", "height", "sigma-s", "sigma-a", "eta", "radii",
                        "max-distance", "materials", "radius", "exposure", "material", "distance",

@@ -1,0 +1,24 @@
+// What the figures share: number formatting, parameter text and JSON, sample grids, and
+// one entry point per figure that lives in a file of its own.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/figures.h"
+#include "medium.h"
+
+namespace sss {
+
+std::string num(double v, const char* format = "%.6g");
+std::string percent(double ratio_minus_one);  // 0.123 -> "12.3%"
+std::string medium_json(const Medium& m);
+std::string medium_text(const Medium& m);     // "σs' = 1, σa = 0.01 mm⁻¹, η = 1.3"
+std::vector<double> linspace(double a, double b, int n);
+std::vector<double> logspace(double a, double b, int n);
+extern const char* const kChannelNames[3];   // "red", "green", "blue"
+
+// The figures in files of their own (viewer/app/figures/).
+Figure terminator_figure(const FigureRequest& request);
+
+}  // namespace sss
