@@ -42,11 +42,11 @@ SurfacePoint point_at(double theta) {
 //
 // e_m = 2π ∫₀¹ h(t) P_m(t) dt, by composite Gauss–Legendre in θ (t = cos θ), where P_m
 // oscillates evenly: panels short enough that (m + ½)·width ≤ kMomentPhasePerPanel, so a
-// 20-point rule integrates each panel's oscillation to rounding (checked against the
-// closed form at η = 1 in tests/core/lighting). P_m(t_j) by the forward three-term
-// recurrence, which is stable on [−1, 1].
-constexpr std::size_t kMomentNodesPerPanel = 20;
-constexpr double kMomentPhasePerPanel = 8;
+// 32-point rule integrates each panel's oscillation to rounding (the rule's error on
+// e^{i 12 x} over [−1, 1] is ~1e-20; checked against the closed form at η = 1 in
+// tests/core/lighting). P_m(t_j) by the forward three-term recurrence, stable on [−1, 1].
+constexpr std::size_t kMomentNodesPerPanel = 32;
+constexpr double kMomentPhasePerPanel = 24;
 constexpr std::size_t kMomentChunk = 64;  // nodes whose recurrences run side by side
 
 struct MomentNodes {

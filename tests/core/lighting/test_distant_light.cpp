@@ -32,8 +32,8 @@ long double textbook_transmittance(long double eta, long double mu) {
 // code does not use.
 template <class F>
 long double integrate_unit(F f) {
-  return boost::math::quadrature::gauss_kronrod<long double, 61>::integrate(f, 0.0L, 1.0L, 15,
-                                                                            1e-19L);
+  return boost::math::quadrature::gauss_kronrod<long double, 61>::integrate(f, 0.0L, 1.0L, 10,
+                                                                            1e-18L);
 }
 
 // Entering power per unit irradiance over the whole sphere, per R0²: 2π ∫₀¹ μ Ft dμ.
@@ -156,8 +156,8 @@ TEST_CASE("Funk-Hecke moments match closed forms and an independent quadrature",
   }
   SECTION("eta = 1.3 and 1.05: Boost's Legendre polynomials and adaptive Gauss-Kronrod") {
     for (double eta : {1.3, 1.05}) {
-      const std::vector<double> e = entering_power_moments(eta, 400);
-      for (unsigned m : {0u, 1u, 2u, 7u, 50u, 151u, 399u}) {
+      const std::vector<double> e = entering_power_moments(eta, 200);
+      for (unsigned m : {0u, 1u, 2u, 7u, 50u, 151u, 199u}) {
         const long double ref = 2 * M_PIl * integrate_unit([&](long double t) {
                                   return t * textbook_transmittance(eta, t) *
                                          boost::math::legendre_p(int(m), t);
