@@ -2,10 +2,14 @@
  * reference (core/monte_carlo.cpp) and the OpenCL kernel (kernels/mc_transport.cl), so
  * both backends draw the same numbers and take the same steps for the same seed.
  *
- * Geometry: the sphere is centred at the origin and the beam enters normally at the pole
- * (0, 0, R0) heading along −z; the half-space is z < 0, entered at the origin. The photon
- * starts just inside with weight 1 (the host multiplies by the entry's Fresnel
- * transmittance); its first interaction is at an exponentially distributed depth.
+ * Geometry: the sphere is centred at the origin; the half-space is z < 0. Two lights:
+ * - the pencil beam enters normally at the pole (0, 0, R0), or the half-space's origin,
+ *   heading along −z with weight 1 (the host multiplies by the entry's Fresnel
+ *   transmittance);
+ * - the distant light comes from +z: the photon starts at a uniform point of the sphere's
+ *   projected disk, hits the sphere above it, and is reflected specularly (Fresnel, sampled)
+ *   or refracted in (Snell) with weight 1.
+ * Inside, the first interaction is at an exponentially distributed depth.
  * Absorption by weight (w ← w·σs/σt at each interaction), isotropic or Henyey–Greenstein
  * scattering, Fresnel reflection and total internal reflection at the boundary (unpolarised,
  * sampled), Russian roulette below a weight threshold (unbiased: survivors are boosted).
@@ -35,17 +39,23 @@ typedef struct {
   double roulette_threshold, roulette_survival;
   sss_u32 seed_lo, seed_hi;
   sss_u32 max_interactions; /* a photon still inside after this many is counted lost */
-  sss_u32 unused;
+  sss_u32 light;            /* SSS_MC_LIGHT_PENCIL or SSS_MC_LIGHT_DIRECTIONAL (sphere only) */
 } sss_mc_setup;
+
+enum { SSS_MC_LIGHT_PENCIL = 0, SSS_MC_LIGHT_DIRECTIONAL = 1 };
 
 /* What one photon did. */
 typedef struct {
-  double exit_distance; /* geodesic distance (sphere) or radius (half-space) of the exit, mm; −1: none */
+  /* Geodesic distance of the exit from the pole (0, 0, R0), R0 times the angle between the
+   * exit's normal and +z (sphere), or the exit's radius (half-space), mm; −1: none. */
+  double exit_distance;
   double exit_weight;   /* weight that left through the surface */
   double absorbed;      /* weight absorbed in the medium */
   double lost;          /* weight left inside at the interaction cap */
   double roulette;      /* weight added by roulette survivors minus weight it removed */
+  double specular;      /* weight reflected at entry: 0 or 1 (distant light only) */
 } sss_mc_photon;
+#define SSS_MC_PHOTON_DOUBLES 6 /* the kernel's output per photon: the fields in order */
 
 /* ---- Philox4x32-10 ---- */
 
@@ -110,6 +120,14 @@ SSS_MC_FN double sss_fresnel_out(double eta, double cos_i) {
   return 0.5 * (rs * rs + rp * rp);
 }
 
+/* Unpolarised Fresnel reflectance entering the medium from index 1 at the incidence cosine
+ * cos_i, and the refracted ray's cosine (Snell: sin θt = sin θi / eta). The reflectance is
+ * the same from both sides of a pair of Snell angles, so this is sss_fresnel_out at θt. */
+SSS_MC_FN double sss_fresnel_in(double eta, double cos_i, double* cos_t) {
+  *cos_t = sqrt(1.0 - (1.0 - cos_i * cos_i) / (eta * eta));
+  return sss_fresnel_out(eta, *cos_t);
+}
+
 /* New direction after scattering by cos θ = mu from (ux, uy, uz) (MCML's rotation). */
 SSS_MC_FN void sss_scatter(double* ux, double* uy, double* uz, double g, sss_rng* r) {
   double mu;
@@ -136,6 +154,33 @@ SSS_MC_FN void sss_scatter(double* ux, double* uy, double* uz, double g, sss_rng
   }
 }
 
+/* ---- the entry ---- */
+
+/* A point on the surface and a direction into the medium. */
+typedef struct {
+  double x, y, z, ux, uy, uz;
+} sss_mc_ray;
+
+/* The distant light from +z onto a sphere of radius R0: the disk point at radius
+ * R0 sqrt(u) (uniform in area) lies under the sphere point whose normal n has
+ * cos θi = n·z = sqrt(1 − u). Returns 0 when Fresnel reflects the photon; else *ray is
+ * the refracted ray t = d/η + (cos θi/η − cos θt) n, d = −z. */
+SSS_MC_FN int sss_mc_directional_entry(double radius, double eta, sss_rng* r, sss_mc_ray* ray) {
+  const double u = sss_uniform(r), phi = 6.283185307179586 * sss_uniform(r);
+  const double sin_i = sqrt(u), cos_i = sqrt(1.0 - u);
+  const double nx = sin_i * cos(phi), ny = sin_i * sin(phi), nz = cos_i;
+  double cos_t;
+  if (sss_uniform(r) < sss_fresnel_in(eta, cos_i, &cos_t)) return 0;
+  const double along_n = cos_i / eta - cos_t;
+  ray->x = radius * nx;
+  ray->y = radius * ny;
+  ray->z = radius * nz;
+  ray->ux = along_n * nx;
+  ray->uy = along_n * ny;
+  ray->uz = along_n * nz - 1.0 / eta;
+  return 1;
+}
+
 /* ---- the walk ---- */
 
 SSS_MC_FN sss_mc_photon sss_mc_trace(const sss_mc_setup* m, sss_u64 photon) {
@@ -143,14 +188,20 @@ SSS_MC_FN sss_mc_photon sss_mc_trace(const sss_mc_setup* m, sss_u64 photon) {
   sss_rng_init(&rng, photon, m->seed_lo, m->seed_hi);
   const double sigma_t = m->sigma_s + m->sigma_a, albedo = m->sigma_s / sigma_t;
   const int sphere = m->radius > 0.0;
-  double x = 0.0, y = 0.0, z = sphere ? m->radius : 0.0;
-  double ux = 0.0, uy = 0.0, uz = -1.0, w = 1.0;
   sss_mc_photon out;
   out.exit_distance = -1.0;
   out.exit_weight = 0.0;
   out.absorbed = 0.0;
   out.lost = 0.0;
   out.roulette = 0.0;
+  out.specular = 0.0;
+  sss_mc_ray entry = {0.0, 0.0, sphere ? m->radius : 0.0, 0.0, 0.0, -1.0}; /* the pencil */
+  if (m->light == SSS_MC_LIGHT_DIRECTIONAL && !sss_mc_directional_entry(m->radius, m->eta, &rng, &entry)) {
+    out.specular = 1.0;
+    return out;
+  }
+  double x = entry.x, y = entry.y, z = entry.z;
+  double ux = entry.ux, uy = entry.uy, uz = entry.uz, w = 1.0;
   for (sss_u32 n = 0; n < m->max_interactions; ++n) {
     const double step = -log(sss_uniform(&rng)) / sigma_t;
     /* Distance to the boundary along u, and the outward normal there. */

@@ -1,6 +1,8 @@
 // Monte Carlo photon transport in a sphere or a half-space (the truth both diffusion models
-// approximate): exitance per ring of geodesic distance, per unit area and unit incident
-// power, with standard errors from independent batches. The walk itself is
+// approximate), with standard errors from independent batches. Pencil beam: exitance per
+// ring of geodesic distance from the entry, per unit area and unit incident power. Distant
+// light (sphere only, PHYSICS.md §7): exitance per unit irradiance per ring of γ, the angle
+// between the exit's normal and the direction towards the light. The walk itself is
 // core/mc_transport.h, shared with the OpenCL kernel; this is the CPU reference and the
 // tallying both backends use.
 #pragma once
@@ -16,16 +18,26 @@
 
 namespace sss {
 
+// pencil: a beam entering normally at the pole; directional: a distant collimated light
+// from +z over the sphere's whole projected disk.
+enum class McLight { pencil, directional };
+
 struct McOptions {
   double sigma_s_per_mm = 1, sigma_a_per_mm = 0.01;  // σs (σs' when g = 0)
   double g = 0;                                       // Henyey–Greenstein; 0 isotropic
   double eta = 1.3;
-  double radius_mm = 10;                              // inf: the half-space
+  double radius_mm = 10;                              // inf: the half-space (pencil only)
+  McLight light = McLight::pencil;
   std::uint64_t photons = 100000;
   std::uint64_t seed = 1;
   std::uint64_t first_photon = 0;  // photon indices [first, first + photons): continue a run
   int batches = 10;                // for the standard errors
-  std::vector<double> ring_edges_mm;  // increasing, from ≥ 0: ring i is [edge i, edge i+1)
+  // pencil: increasing, from ≥ 0: ring i is [edge i, edge i+1) of geodesic distance.
+  std::vector<double> ring_edges_mm;
+  // directional: increasing γ in [0, 180]; ring i is [a_i − w/2, a_i + w/2] ∩ [0, 180], w the
+  // width. Rings overlap when w exceeds their spacing: an exit then counts in each of them.
+  std::vector<double> ring_angles_deg;
+  double ring_width_deg = 2;
   std::uint32_t max_interactions = 10'000'000;
   double roulette_threshold = 1e-4, roulette_survival = 0.1;
 };
@@ -39,14 +51,22 @@ sss_mc_setup mc_setup(const McOptions& options);
 // Fresnel transmittance of the normally incident beam into the medium, 1 − ((η−1)/(η+1))².
 double entry_transmittance(double eta);
 
+// The rings as intervals of the exit's geodesic distance from the pole (0, 0, R0), what the
+// walk reports: [inner, outer), the last closed; R0 γ under the distant light. Both lists are
+// non-decreasing, so the rings holding an exit are consecutive.
+struct McRings {
+  std::vector<double> inner_mm, outer_mm;
+};
+McRings mc_rings(const McOptions& options);
+
 // Sums per batch: what the tallies add up; two runs over disjoint photon ranges merge.
 struct McTally {
   int batches = 0;
   std::vector<std::uint64_t> photons;           // per batch
   std::vector<std::vector<double>> ring_weight;  // [batch][ring]
-  std::vector<double> reflected, absorbed, lost, roulette;  // per batch, entered weight units
+  std::vector<double> reflected, absorbed, lost, roulette, specular;  // per batch, photon weights
   void resize(int batches, std::size_t rings);
-  void add(const sss_mc_photon& p, std::uint64_t photon_index, const std::vector<double>& edges);
+  void add(const sss_mc_photon& p, std::uint64_t photon_index, const McRings& rings);
   void merge(const McTally& other);
 };
 
@@ -55,12 +75,14 @@ struct McEstimate {
 };
 
 struct McResult {
-  std::vector<double> ring_inner_mm, ring_outer_mm, ring_centre_mm;
-  std::vector<McEstimate> exitance;  // per ring: mm^-2 per unit incident power
-  // Fractions of the incident power: diffusely reflected, absorbed, left inside at the
-  // interaction cap; `specular` is the entry's Fresnel reflection (exact, not sampled).
-  McEstimate reflected, absorbed, lost, roulette_balance;
-  double specular = 0;
+  std::vector<double> ring_inner_mm, ring_outer_mm, ring_centre_mm;  // as McRings
+  std::vector<double> ring_angle_deg;  // directional: the angle each ring lies around
+  // Per ring: pencil, mm^-2 per unit incident power; directional, per unit irradiance.
+  std::vector<McEstimate> exitance;
+  // Fractions of the incident power (directional: of the power hitting the projected disk):
+  // diffusely reflected, absorbed, left inside at the interaction cap; `specular` is the
+  // entry's Fresnel reflection, exact (standard error 0) for the pencil, sampled otherwise.
+  McEstimate reflected, absorbed, lost, roulette_balance, specular;
   std::uint64_t photons = 0;
   double seconds = 0;
   std::string backend;
@@ -69,13 +91,15 @@ struct McResult {
 // Ring areas on the sphere, 2π R0² (cos θ1 − cos θ2), or the plane, π (ρ2² − ρ1²).
 double ring_area_mm2(double radius_mm, double inner_mm, double outer_mm);
 
-// Normalises a tally (incident power: each photon carries the entry transmittance).
+// Normalises a tally. Pencil: each photon carries the entry transmittance of the unit
+// incident power. Directional: each carries π R0²/N of the power on the disk, E0 π R0².
 McResult mc_estimate(const McOptions& options, const McTally& tally);
 
-// The diffusion solutions as the Monte Carlo measures them: T0 α' R (T0 the entry's
-// transmittance, α' = σs'/σt', σs' = σs(1 − g)), averaged over each ring's area by
-// 8-point Gauss–Legendre. exact is NaN for every ring when R0 < 1.01 z0 (no sphere
-// solution; `note` says so); on the half-space exact = dipole = the planar dipole.
+// The diffusion solutions as the Monte Carlo measures them, averaged over each ring's area
+// by 8-point Gauss–Legendre, with σs' = σs(1 − g). Pencil: T0 α' R (T0 the entry's
+// transmittance, α' = σs'/σt'); on the half-space exact = dipole = the planar dipole.
+// Directional: B/E0 of core/lighting/distant_light.h. exact and dipole are NaN for every
+// ring when R0 < 1.01 z0 (no sphere solution; `note` says so).
 struct DiffusionRings {
   std::vector<double> exact, dipole;
   std::string note;

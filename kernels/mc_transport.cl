@@ -1,7 +1,7 @@
 /* Monte Carlo photon transport: one photon per work-item, the walk of core/mc_transport.h
- * (shared with the CPU reference, so the same seed gives the same photons), five doubles
- * out per photon for the host to tally: exit distance, exit weight, absorbed, lost, and
- * roulette's balance. */
+ * (shared with the CPU reference, so the same seed gives the same photons), six doubles
+ * out per photon for the host to tally: exit distance, exit weight, absorbed, lost,
+ * roulette's balance, and the specular reflection at entry. */
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 #include "mc_transport.h"
 
@@ -11,10 +11,11 @@ __kernel void mc_trace(__global const sss_mc_setup* setup, ulong first, uint cou
   if (i >= count) return;
   const sss_mc_setup m = *setup;
   const sss_mc_photon p = sss_mc_trace(&m, first + i);
-  __global double* o = out + 5 * (size_t)i;
+  __global double* o = out + SSS_MC_PHOTON_DOUBLES * (size_t)i;
   o[0] = p.exit_distance;
   o[1] = p.exit_weight;
   o[2] = p.absorbed;
   o[3] = p.lost;
   o[4] = p.roulette;
+  o[5] = p.specular;
 }

@@ -14,12 +14,15 @@ extern const char* const kMcTransportKernelSource;
 namespace sss {
 namespace {
 
+static_assert(sizeof(sss_mc_photon) == SSS_MC_PHOTON_DOUBLES * sizeof(double),
+              "the kernel writes sss_mc_photon's fields as SSS_MC_PHOTON_DOUBLES doubles");
+
 void check(cl_int code, const char* what) {
   if (code != CL_SUCCESS)
     throw std::runtime_error(std::string(what) + " failed (OpenCL error " + std::to_string(code) + ")");
 }
 
-constexpr std::size_t kPhotonsPerLaunch = std::size_t{1} << 18;  // 10 MB of results
+constexpr std::size_t kPhotonsPerLaunch = std::size_t{1} << 18;  // 12 MB of results
 
 }  // namespace
 
@@ -87,17 +90,19 @@ McTally OpenClMonteCarlo::run(const McOptions& o, const McProgress& progress,
   validate(o);
   Impl& d = *impl_;
   const sss_mc_setup setup = mc_setup(o);
+  const McRings rings = mc_rings(o);
+  constexpr std::size_t kDoubles = SSS_MC_PHOTON_DOUBLES;
   cl_int err = CL_SUCCESS;
   cl_mem setup_buf = clCreateBuffer(d.context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
                                     sizeof setup, const_cast<sss_mc_setup*>(&setup), &err);
   check(err, "clCreateBuffer");
   const std::size_t chunk = std::min<std::uint64_t>(o.photons, kPhotonsPerLaunch);
-  cl_mem out_buf = clCreateBuffer(d.context, CL_MEM_WRITE_ONLY, 5 * chunk * sizeof(double), nullptr, &err);
+  cl_mem out_buf = clCreateBuffer(d.context, CL_MEM_WRITE_ONLY, kDoubles * chunk * sizeof(double), nullptr, &err);
   if (err != CL_SUCCESS) clReleaseMemObject(setup_buf);
   check(err, "clCreateBuffer");
-  std::vector<double> out(5 * chunk);
+  std::vector<double> out(kDoubles * chunk);
   McTally tally;
-  tally.resize(o.batches, o.ring_edges_mm.size() - 1);
+  tally.resize(o.batches, rings.inner_mm.size());
   try {
     for (std::uint64_t done = 0; done < o.photons;) {
       if (cancel && cancel->load()) throw Cancelled();
@@ -110,12 +115,13 @@ McTally OpenClMonteCarlo::run(const McOptions& o, const McProgress& progress,
       const std::size_t global = count;
       check(clEnqueueNDRangeKernel(d.queue, d.kernel, 1, nullptr, &global, nullptr, 0, nullptr, nullptr),
             "clEnqueueNDRangeKernel");
-      check(clEnqueueReadBuffer(d.queue, out_buf, CL_TRUE, 0, 5 * count * sizeof(double), out.data(), 0,
+      check(clEnqueueReadBuffer(d.queue, out_buf, CL_TRUE, 0, kDoubles * count * sizeof(double), out.data(), 0,
                                 nullptr, nullptr),
             "clEnqueueReadBuffer");
       for (cl_uint i = 0; i < count; ++i) {
-        const sss_mc_photon p{out[5 * i], out[5 * i + 1], out[5 * i + 2], out[5 * i + 3], out[5 * i + 4]};
-        tally.add(p, first + i, o.ring_edges_mm);
+        const double* v = &out[kDoubles * i];
+        const sss_mc_photon p{v[0], v[1], v[2], v[3], v[4], v[5]};
+        tally.add(p, first + i, rings);
       }
       done += count;
       if (progress) progress(done, o.photons);

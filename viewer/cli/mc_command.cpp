@@ -1,5 +1,6 @@
 // sss-explorer mc: Monte Carlo photon transport beside the exact sphere solution and the
-// dipole, per ring of geodesic distance, as CSV.
+// dipole, per ring of geodesic distance (pencil beam) or of the angle from the direction
+// towards a distant light, as CSV.
 #include <unistd.h>
 
 #include <chrono>
@@ -22,12 +23,19 @@ const char* const kMcHelp = R"(NAME
 
 SYNOPSIS
     sss-explorer mc --sigma-s S --sigma-a A --radius R [--eta E] [--g G] --photons N
+                    [--light pencil]
                     (--distances d1,d2,... | --samples N --max-distance D)
                     [--seed K] [--batches B] [--backend cpu|opencl] [--device N]
+    sss-explorer mc ... --light directional (--angles a1,a2,... | --samples N)
+                    [--ring-width W]
 
 DESCRIPTION
-    A pencil beam enters normally at the pole of a sphere of radius R (inf: the
-    half-space); its first interaction is at an exponentially distributed depth.
+    --light pencil (the default): a beam enters normally at the pole of a sphere of
+    radius R (inf: the half-space). --light directional: a distant collimated light
+    from +z; photons start at uniform points of the sphere's projected disk (radius R,
+    finite), hit the sphere above them, and are reflected specularly (Fresnel,
+    unpolarised, sampled) or refracted in (Snell). Inside, the first interaction is at
+    an exponentially distributed depth.
     Scattering is isotropic with coefficient S (sigma_s', mm^-1), or Henyey-Greenstein
     with --g G, S then being sigma_s (sigma_s' = S (1 - G)). Absorption by weight,
     Fresnel reflection and total internal reflection at the boundary for eta = E
@@ -35,17 +43,29 @@ DESCRIPTION
     Philox4x32-10 random numbers keyed by --seed (default 1): a run is reproducible on
     either backend. Standard errors from --batches independent batches (default 10).
 
-    Rings: with --samples N --max-distance D, N rings of width D/N; with --distances,
-    rings around each distance, their edges halfway between neighbours.
+    Rings, pencil: with --samples N --max-distance D, N rings of width D/N; with
+    --distances, rings around each distance, their edges halfway between neighbours.
+    Rings, directional, in gamma, the angle between the exit's outward normal and the
+    direction towards the light (0 faces it, 180 is the dark pole): ring i is
+    [a_i - W/2, a_i + W/2] within [0, 180] degrees around each of --angles (increasing),
+    or around N angles evenly spaced from 0 to 180 inclusive with --samples N (N >= 2);
+    W = --ring-width, default 2 degrees. Rings overlap when W exceeds their spacing:
+    an exit then counts in each.
 
 OUTPUT
-    CSV on stdout, '#' lines first: the command, the parameters, the total diffuse
-    reflectance, the absorbed fraction, the specular reflection at entry (exact), the
-    weight left at the interaction cap, their sum, and the throughput. Columns:
-    distance_mm (ring centre), mc and mc_stderr (exitance per unit area per unit
-    incident power, mm^-2), exact and dipole (the diffusion solutions as the same
-    quantity: T0 alpha' R with T0 the entry's Fresnel transmittance, averaged over the
-    ring's area; empty where R < 1.01 z0 leaves the sphere solution undefined).
+    CSV on stdout, '#' lines first: the command, the parameters (directional: the light
+    and the ring width), the total diffuse reflectance, the absorbed fraction, the
+    specular reflection at entry (pencil: exact; directional: sampled), the weight left
+    at the interaction cap, their sum, and the throughput; fractions are of the incident
+    power, under the directional light of the power on the projected disk (E0 pi R^2).
+    Pencil columns: distance_mm (ring centre), mc and mc_stderr (exitance per unit area
+    per unit incident power, mm^-2), exact and dipole (the diffusion solutions as the
+    same quantity: T0 alpha' R with T0 the entry's Fresnel transmittance, averaged over
+    the ring's area; empty where R < 1.01 z0 leaves the sphere solution undefined).
+    Directional columns: angle_deg (a_i), mc and mc_stderr (exitance per unit
+    irradiance E0, dimensionless: the ring's weight over its area times pi R^2 over
+    the photons), exact and dipole (B/E0 of the diffusion solutions under the distant
+    light, averaged over the ring's area; empty where R < 1.01 z0).
     A progress bar goes to stderr when it is a terminal.
 )";
 
@@ -76,6 +96,19 @@ std::vector<double> ring_edges(const Arguments& a, double radius) {
   return edges;
 }
 
+// Directional rings: around each of --angles, or N angles from 0 to 180 inclusive.
+std::vector<double> ring_angles(const Arguments& a) {
+  if (a.has("distances") || a.has("max-distance"))
+    throw UsageError("--light directional takes --angles or --samples, not --distances or --max-distance");
+  if (a.has("angles") == a.has("samples")) throw UsageError("give either --angles or --samples");
+  if (a.has("angles")) return a.number_list("angles");  // validate() checks range and order
+  const long long n = *a.integer("samples");
+  if (n < 2 || n > 100000) throw ParameterError("samples", double(n), "[2, 1e5] (0 and 180 degrees included)", "");
+  std::vector<double> angles;
+  for (long long i = 0; i < n; ++i) angles.push_back(180.0 * double(i) / double(n - 1));
+  return angles;
+}
+
 std::string estimate(const McEstimate& e) {
   char b[96];
   std::snprintf(b, sizeof b, "%.6g +- %.2g", e.value, e.standard_error);
@@ -87,8 +120,9 @@ std::string estimate(const McEstimate& e) {
 int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded("mc", err, [&] {
     const Arguments a(args,
-                      {"sigma-s", "sigma-a", "radius", "eta", "g", "photons", "distances",
-                       "samples", "max-distance", "seed", "batches", "backend", "device"},
+                      {"sigma-s", "sigma-a", "radius", "eta", "g", "photons", "light", "distances",
+                       "samples", "max-distance", "angles", "ring-width", "seed", "batches",
+                       "backend", "device"},
                       {"help"});
     if (a.has("help")) {
       out << kMcHelp;
@@ -110,7 +144,19 @@ int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream
     if (seed < 0) throw ParameterError("seed", double(seed), "[0, 2^63)", "");
     o.seed = std::uint64_t(seed);
     o.batches = int(a.integer("batches").value_or(10));
-    o.ring_edges_mm = ring_edges(a, o.radius_mm);
+    const std::string light = a.text("light").value_or("pencil");
+    if (light != "pencil" && light != "directional")
+      throw UsageError("--light: '" + light + "' is not one of pencil, directional");
+    const bool directional = light == "directional";
+    if (directional) {
+      o.light = McLight::directional;
+      o.ring_angles_deg = ring_angles(a);
+      o.ring_width_deg = a.number("ring-width").value_or(o.ring_width_deg);
+    } else {
+      if (a.has("angles") || a.has("ring-width"))
+        throw UsageError("--angles and --ring-width go with --light directional");
+      o.ring_edges_mm = ring_edges(a, o.radius_mm);
+    }
     validate(o);
     const std::string backend = a.text("backend").value_or("cpu");
     if (backend != "cpu" && backend != "opencl")
@@ -142,19 +188,27 @@ int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream
         << format_number(o.sigma_a_per_mm) << " mm^-1, eta=" << format_number(o.eta)
         << ", radius=" << (std::isinf(o.radius_mm) ? std::string("inf") : format_number(o.radius_mm) + " mm")
         << ", photons=" << o.photons << ", seed=" << o.seed << ", batches=" << o.batches << "\n";
-    out << "# total diffuse reflectance (fraction of incident power) = " << estimate(r.reflected) << "\n";
+    if (directional)
+      out << "# light: directional, from +z over the projected disk (E0 pi R^2); ring width = "
+          << format_number(o.ring_width_deg)
+          << " degrees: ring i is [a_i - w/2, a_i + w/2] within [0, 180] of gamma\n";
+    out << "# total diffuse reflectance ("
+        << (directional ? "fraction of the power on the disk" : "fraction of incident power")
+        << ") = " << estimate(r.reflected) << "\n";
     out << "# absorbed fraction = " << estimate(r.absorbed) << "\n";
-    out << "# specular reflection at entry (Fresnel, exact) = " << format_number(r.specular) << "\n";
+    out << "# specular reflection at entry (Fresnel, "
+        << (directional ? "sampled) = " + estimate(r.specular) : "exact) = " + format_number(r.specular.value))
+        << "\n";
     out << "# left inside at the interaction cap = " << estimate(r.lost) << "\n";
     char line[160];
     std::snprintf(line, sizeof line, "%.6g (1 within %.2g)",
-                  r.reflected.value + r.absorbed.value + r.specular + r.lost.value,
-                  r.reflected.standard_error + r.absorbed.standard_error);
+                  r.reflected.value + r.absorbed.value + r.specular.value + r.lost.value,
+                  r.reflected.standard_error + r.absorbed.standard_error + r.specular.standard_error);
     out << "# reflected + absorbed + specular + lost = " << line << "\n";
     std::snprintf(line, sizeof line, "%.4g s, %.4g photons/s", seconds, double(o.photons) / seconds);
     out << "# " << (device ? device->describe() : std::string("cpu")) << ": " << line << "\n";
     if (!d.note.empty()) out << "# " << d.note << "\n";
-    out << "distance_mm,mc,mc_stderr,exact,dipole\n";
+    out << (directional ? "angle_deg" : "distance_mm") << ",mc,mc_stderr,exact,dipole\n";
     for (std::size_t i = 0; i < r.exitance.size(); ++i) {
       auto cell = [](double v) {
         char b[40];
@@ -162,7 +216,7 @@ int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream
         std::snprintf(b, sizeof b, "%.10g", v);
         return std::string(b);
       };
-      out << cell(r.ring_centre_mm[i]) << ',' << cell(r.exitance[i].value) << ','
+      out << cell(directional ? r.ring_angle_deg[i] : r.ring_centre_mm[i]) << ',' << cell(r.exitance[i].value) << ','
           << cell(r.exitance[i].standard_error) << ',' << cell(d.exact[i]) << ','
           << cell(d.dipole[i]) << '\n';
     }
