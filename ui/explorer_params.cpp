@@ -9,13 +9,19 @@ bool ExplorerParams::operator==(const ExplorerParams& o) const {
          backend == o.backend && precision == o.precision && device == o.device &&
          log10_tolerance == o.log10_tolerance && exposure == o.exposure &&
          show_planar == o.show_planar && log_distance == o.log_distance &&
-         monte_carlo == o.monte_carlo;
+         monte_carlo == o.monte_carlo && sphere_source == o.sphere_source &&
+         light_polar_deg == o.light_polar_deg && light_azimuth_deg == o.light_azimuth_deg &&
+         log_terminator == o.log_terminator;
 }
 
 bool ExplorerParams::same_computation(const ExplorerParams& o) const {
   ExplorerParams a = *this;
   a.exposure = o.exposure;
   a.monte_carlo = o.monte_carlo;  // sampled on its own thread, beside the curves
+  a.sphere_source = o.sphere_source;
+  a.light_polar_deg = o.light_polar_deg;
+  a.light_azimuth_deg = o.light_azimuth_deg;
+  a.log_terminator = o.log_terminator;
   return a == o;
 }
 

@@ -25,10 +25,21 @@ struct ExplorerParams {
   bool show_planar = false;
   bool log_distance = false;
   bool monte_carlo = false;           // sample photons for the current parameters
+  // The sphere view: the paper's pencil beam, or a distant light (PHYSICS.md §7).
+  enum SphereSource { pencil_beam = 0, distant_light = 1 };
+  int sphere_source = pencil_beam;
+  // Direction towards the light, fixed to the sphere: the polar angle from the home view
+  // direction (0: the light sits at the camera, 90: grazing, 180: behind the sphere) and
+  // the azimuth about it, 0 towards the top of the home view, 90 towards its right.
+  float light_polar_deg = 90.0f;
+  float light_azimuth_deg = 0.0f;
+  bool log_terminator = true;         // the terminator plot's B axis
 
   bool operator==(const ExplorerParams& o) const;
   bool operator!=(const ExplorerParams& o) const { return !(*this == o); }
-  // Whether a change from `o` needs a new computation (the exposure is only a uniform).
+  // Whether a change from `o` needs a new computation: the exposure and the light are
+  // only uniforms, and the sphere source is left to the caller (the pencil table is
+  // always computed, the lit one only when asked for).
   bool same_computation(const ExplorerParams& o) const;
 };
 
@@ -43,6 +54,7 @@ struct PlotSeries {
   bool line = true;                       // false: markers only (a scatter)
   PlotMarker marker = PlotMarker::none;
   std::vector<double> y_error = {};       // empty, or a ± bar at each point
+  bool dotted = false;                    // a dotted line (third style beside solid, dashed)
 };
 
 // What the last finished computation produced, for the panels to show.

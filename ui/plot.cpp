@@ -205,7 +205,7 @@ void draw_plot(const char* id, const std::vector<PlotSeries>& series, PlotView& 
   for (const PlotSeries& s : series) {
     ImVec2 previous;
     bool have = false;
-    float dash_phase = 0;  // pixels along a dashed line: 7 on, 5 off, whatever the sampling
+    float dash_phase = 0;  // pixels along a dashed or dotted line, whatever the sampling
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       const bool drawable = (!view.log_y || s.y[i] > 0) && (!view.log_x || s.x[i] > 0) &&
                             std::isfinite(s.y[i]);
@@ -214,8 +214,9 @@ void draw_plot(const char* id, const std::vector<PlotSeries>& series, PlotView& 
         continue;
       }
       const ImVec2 p(sx(s.x[i]), sy(s.y[i]));
-      if (s.line && have && !s.dashed) draw->AddLine(previous, p, s.colour, 1.8f * scale);
-      if (s.line && have && s.dashed) {
+      const bool patterned = s.dashed || s.dotted;
+      if (s.line && have && !patterned) draw->AddLine(previous, p, s.colour, 1.8f * scale);
+      if (s.line && have && patterned) {
         // Dash only the visible part: a point far off scale is millions of pixels away.
         ImVec2 a = previous, b = p;
         if (!std::isfinite(a.x + a.y + b.x + b.y) || !clip_segment(a, b, p0, p1)) {
@@ -224,7 +225,9 @@ void draw_plot(const char* id, const std::vector<PlotSeries>& series, PlotView& 
         }
         const ImVec2 from = a;
         const float dx = b.x - a.x, dy = b.y - a.y;
-        const float length = std::sqrt(dx * dx + dy * dy), on = 7 * scale, period = 12 * scale;
+        // Dashes 7 on, 5 off; dots 2 on, 3 off.
+        const float length = std::sqrt(dx * dx + dy * dy);
+        const float on = (s.dotted ? 2 : 7) * scale, period = (s.dotted ? 5 : 12) * scale;
         // Dash k covers [k·period − phase, … + on] along this segment: counted, so that
         // rounding cannot stall it.
         for (int k = 0; k * period - dash_phase < length; ++k) {
@@ -260,9 +263,12 @@ void draw_plot(const char* id, const std::vector<PlotSeries>& series, PlotView& 
   for (const PlotSeries& s : series) {
     if (s.label.empty()) continue;
     const float mid = ly + line_h / 2, seg = 22 * scale;
-    if (s.line && s.dashed) {
-      for (int d = 0; d < 3; ++d)
-        draw->AddLine(ImVec2(lx + seg / 3 * d, mid), ImVec2(lx + seg / 3 * d + seg / 5, mid), s.colour, 2.0f * scale);
+    if (s.line && (s.dashed || s.dotted)) {
+      const int marks = s.dotted ? 5 : 3;
+      for (int d = 0; d < marks; ++d)
+        draw->AddLine(ImVec2(lx + seg / marks * d, mid),
+                      ImVec2(lx + seg / marks * d + seg / (s.dotted ? 12 : 5), mid), s.colour,
+                      2.0f * scale);
     } else if (s.line) {
       draw->AddLine(ImVec2(lx, mid), ImVec2(lx + seg, mid), s.colour, 2.0f * scale);
     }
@@ -285,7 +291,7 @@ void draw_plot(const char* id, const std::vector<PlotSeries>& series, PlotView& 
     if (ImGui::IsMouseDoubleClicked(0)) view.auto_fit = true;
     draw->AddLine(ImVec2(io.MousePos.x, p0.y), ImVec2(io.MousePos.x, p1.y), IM_COL32(200, 200, 90, 160));
     ImGui::BeginTooltip();
-    ImGui::Text("s = %.4g mm", x);
+    ImGui::Text(view.hover_x_format, x);
     for (const PlotSeries& s : series) {
       if (!s.line || s.label.empty()) continue;  // a scatter has no value between its points
       const double v = value_at(s, x);

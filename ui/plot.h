@@ -17,6 +17,8 @@ struct PlotView {
   bool legend_outside = false;    // the legend right of the frame, not over the data
   // Non-empty: a categorical x axis, ticks at 0, 1, … labelled with these.
   std::vector<std::string> x_categories;
+  // The hover readout's first line, a printf format for the x value.
+  const char* hover_x_format = "s = %.4g mm";
 };
 
 // Matplotlib's tab10 palette (readers know it), cycling; IM_COL32-packed.

@@ -8,6 +8,7 @@ add_library(sss_viewer STATIC
   png_file.cpp
   gl/gl_api.cpp
   gl/shader.cpp
+  gl/sphere_camera.cpp
   gl/sphere_renderer.cpp
   gl/imgui_renderer.cpp
   headless/osmesa_context.cpp

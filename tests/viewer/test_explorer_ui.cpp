@@ -252,3 +252,93 @@ TEST_CASE("explorer: the Monte Carlo checkbox samples progressively beside the c
   t.frames(1);
   CHECK(t.app.monte_carlo_photons() == 0);
 }
+
+TEST_CASE("explorer: the distant light computes once; moving the light or the camera does not",
+          "[viewer][ui][light]") {
+  Harness t;
+  t.app.params.sphere_source = ui::ExplorerParams::distant_light;
+  t.app.params.light_polar_deg = 90;
+  const auto first = t.frames(3);
+  REQUIRE(t.app.shown());
+  REQUIRE(t.app.shown()->has_lit);
+  const std::uint64_t generation = t.app.requested_generation();
+  t.app.params.light_polar_deg = 30;  // what the sliders and a right-drag set
+  t.app.params.light_azimuth_deg = 45;
+  t.app.orbit_camera(40, -25, 300, 300);  // what a drag and the wheel on the sphere do
+  t.app.zoom_camera(1.5, 150, 150, 300, 300);
+  const auto moved = t.frames(2);
+  CHECK(t.app.requested_generation() == generation);  // uniforms only: no computation
+  CHECK(t.app.user_camera());
+  // The sphere panel (bottom left) repaints with the light where it now is.
+  CHECK(mean_abs_difference(first, moved, t.w, 10, t.h - 250, 280, t.h - 10) > 1.0);
+  // Back to the pencil beam: its table is always there, nothing to compute either.
+  t.app.params.sphere_source = ui::ExplorerParams::pencil_beam;
+  t.frames(2);
+  CHECK(t.app.requested_generation() == generation);
+  // A change of radius under the pencil beam leaves the light out; coming back asks for it.
+  t.app.params.radius_mm = 20;
+  t.frames(2);
+  REQUIRE(t.app.requested_generation() == generation + 1);
+  CHECK_FALSE(t.app.shown()->has_lit);
+  t.app.params.sphere_source = ui::ExplorerParams::distant_light;
+  t.frames(2);
+  CHECK(t.app.requested_generation() == generation + 2);
+  CHECK(t.app.shown()->has_lit);
+}
+
+TEST_CASE("explorer: the distant light's terminator plot, from the same lit result",
+          "[viewer][ui][light]") {
+  Harness t;
+  t.app.params.sphere_source = ui::ExplorerParams::distant_light;
+  t.frames(3);
+  REQUIRE(t.app.shown());
+  const ComputeResult& r = *t.app.shown();
+  REQUIRE(r.has_lit);
+  // Per channel: exact (solid), dipole (dashed), local (dotted); and exact/dipole.
+  REQUIRE(r.terminator.size() == 9);
+  REQUIRE(r.terminator_ratio.size() == 3);
+  const char* kinds[3] = {"exact ", "dipole ", "local "};
+  for (std::size_t c = 0; c < 3; ++c) {
+    for (int k = 0; k < 3; ++k) {
+      const ui::PlotSeries& s = r.terminator[3 * c + k];
+      INFO(s.label);
+      CHECK(s.label == std::string(kinds[k]) + "rgb"[c]);
+      CHECK(s.dashed == (k == 1));
+      CHECK(s.dotted == (k == 2));
+      CHECK(s.x == r.lit[c].angle_deg);  // the lit table's own angles
+      CHECK(s.x.front() == 0.0);
+      CHECK(s.x.back() == 180.0);
+    }
+    CHECK(r.terminator[3 * c + 1].y == r.lit[c].dipole);
+    CHECK(r.terminator[3 * c + 2].y == r.lit[c].local);
+    CHECK(r.terminator_ratio[c].y.front() == Approx(r.lit[c].exact[0] / r.lit[c].dipole[0]));
+  }
+  CHECK(r.lit_table.samples() == r.lit[0].angle_deg.size());
+  CHECK(r.lit_table.exact_rgb[0] == float(r.lit[0].exact[0]));
+}
+
+TEST_CASE("explorer: the pencil beam frames its glow by default, the whole sphere on request",
+          "[viewer][ui][camera]") {
+  Harness t;
+  t.app.params.radius_mm = 300;  // Skin1: the glow is a few centimetres of a 30 cm sphere
+  t.frames(3);
+  REQUIRE(t.app.shown());
+  CHECK_FALSE(t.app.user_camera());
+  const double fitted = t.app.camera().zoom;
+  CHECK(fitted > 4);  // the whole sphere would show the glow as a dot
+  CHECK(t.app.camera().home_orientation());
+  // The distant light's default is the whole sphere; back to the pencil beam, the glow.
+  t.app.params.sphere_source = ui::ExplorerParams::distant_light;
+  t.frames(2);
+  CHECK(t.app.camera().zoom == 1);
+  t.app.params.sphere_source = ui::ExplorerParams::pencil_beam;
+  t.frames(1);
+  CHECK(t.app.camera().zoom == fitted);
+  // Once the user zooms, a new result keeps the user's view.
+  t.app.zoom_camera(2, 100, 100, 300, 300);
+  t.app.params.radius_mm = 250;
+  t.frames(2);
+  CHECK(t.app.camera().zoom == Approx(2 * fitted));
+  t.app.frame_default();
+  CHECK_FALSE(t.app.user_camera());
+}

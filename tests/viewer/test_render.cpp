@@ -1,12 +1,15 @@
 // The split sphere through OSMesa: properties that must hold whatever the golden image,
 // then the golden image itself.
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "cli/commands.h"
+#include "gl/sphere_camera.h"
 #include "headless/headless_render.h"
 #include "materials.h"
 #include "png_file.h"
@@ -144,11 +147,192 @@ TEST_CASE("render writes a readable PNG and refuses bad input", "[viewer][render
            {{"--sigma-s", "1,2", "--sigma-a", "0", "--radius", "10", "--width", "40", "--height", "40", "--out", path},
             "one value or three"},
            {{"--material", "Potato", "--radius", "10", "--width", "40", "--height", "40"},
-            "missing --out"}}) {
+            "missing --out"},
+           {{"--material", "Potato", "--radius", "10", "--width", "40", "--height", "40",
+             "--out", path, "--light", "200"},
+            "light = 200 degrees is outside the valid range [0, 180 degrees]"},
+           {{"--material", "Potato", "--radius", "10", "--width", "40", "--height", "40",
+             "--out", path, "--light", "-1"},
+            "light = -1 degrees is outside the valid range [0, 180 degrees]"}}) {
     std::ostringstream o, e;
     std::vector<std::string> all = {"render"};
     all.insert(all.end(), args.begin(), args.end());
     CHECK(cli::run(all, o, e) == 2);
     CHECK_THAT(e.str(), Catch::Contains(message));
   }
+}
+
+// ---- the distant light (render --light, PHYSICS.md §7) ---------------------------------
+
+namespace {
+
+// The lit table's B/E0 per channel at γ, linear between its angles like the shader.
+std::array<double, 3> table_rgb(const LitTable& t, const std::vector<float>& rgb, double gamma_deg) {
+  const auto it = std::upper_bound(t.angle_deg.begin(), t.angle_deg.end(), gamma_deg);
+  const std::size_t hi = std::clamp<std::size_t>(std::size_t(it - t.angle_deg.begin()), 1, t.samples() - 1);
+  const std::size_t lo = hi - 1;
+  const double f = std::clamp((gamma_deg - t.angle_deg[lo]) / (t.angle_deg[hi] - t.angle_deg[lo]), 0.0, 1.0);
+  std::array<double, 3> out{};
+  for (int c = 0; c < 3; ++c) out[c] = rgb[3 * lo + c] + f * (rgb[3 * hi + c] - rgb[3 * lo + c]);
+  return out;
+}
+
+// Its Rec. 709 luminance, as the renderer weighs the channels.
+double table_luminance(const LitTable& t, const std::vector<float>& rgb, double gamma_deg) {
+  const std::array<double, 3> v = table_rgb(t, rgb, gamma_deg);
+  return 0.2126 * v[0] + 0.7152 * v[1] + 0.0722 * v[2];
+}
+
+// The angle to a light straight up the image (render --light 90) at pixel row y of a
+// square image: cos γ = n·l = q_y, the image plane's height in sphere radii.
+double gamma_at_row(int y, int side) {
+  const double p = 1 - 2 * (y + 0.5) / side;
+  return std::acos(std::clamp(p / gl::SphereCamera::kFill, -1.0, 1.0)) * 180 / M_PI;
+}
+
+}  // namespace
+
+TEST_CASE("render --light 90: lit top, terminator on the centre line, dark bottom",
+          "[viewer][render][light]") {
+  const int side = 96, c = side / 2;
+  const LitTable table = make_lit_table(rgb_of("Skin1"), 10.0);
+  REQUIRE(table.samples() > 100);
+  const Image im = render_lit_sphere_headless(table, side, side, 0, 90);
+  for (int dx : {-20, 19}) {  // a column in each half: exact (left), dipole (right)
+    INFO("column " << c + dx);
+    const int x = c + dx;
+    CHECK(luminance(im, x, c - 30) > 40);  // both halves lit, not empty
+    // The top faces the light, the bottom faces away: tens of levels apart.
+    CHECK(luminance(im, x, c - 30) > luminance(im, x, c + 30) + 30);
+    // The terminator: the first row from the top darker than the table's own B(90°),
+    // drawn by a flat table of that value with the same normalisation.
+    LitTable flat = table;
+    for (std::vector<float>* row : {&flat.exact_rgb, &flat.dipole_rgb}) {
+      const std::array<double, 3> at90 = table_rgb(table, *row, 90.0);
+      for (std::size_t i = 0; i < flat.samples(); ++i)
+        for (int ch = 0; ch < 3; ++ch) (*row)[3 * i + ch] = float(at90[ch]);
+    }
+    const int level = luminance(render_lit_sphere_headless(flat, side, side, 0, 90), x, c);
+    int terminator = 0;
+    while (terminator < side - 1 && luminance(im, x, terminator) < level) ++terminator;  // the dark rim
+    while (terminator < side - 1 && luminance(im, x, terminator) > level) ++terminator;
+    // One row spans 1/(0.46·96) sphere radii ≈ 1.3° of γ at the centre line; 8-bit
+    // quantisation and the pixel-centre offset (half a row) put the crossing within two
+    // rows of it, while a light off by 5° would move it by four.
+    CHECK(std::abs(terminator - c) <= 2);
+  }
+}
+
+TEST_CASE("render --light 90: left (exact) and right (dipole) past the terminator as the "
+          "lit table says", "[viewer][render][light]") {
+  const int side = 128, c = side / 2;
+  const LitTable table = make_lit_table(rgb_of("Skin1"), 10.0);
+  const Image im = render_lit_sphere_headless(table, side, side, 0, 90);
+  int predicted = 0, agreed = 0, exact_higher = 0;
+  for (int y = c + 2; y < side; ++y) {
+    const double gamma = gamma_at_row(y, side);
+    const double exact = table_luminance(table, table.exact_rgb, gamma);
+    const double dipole = table_luminance(table, table.dipole_rgb, gamma);
+    // Pixels 6 columns either side of the split see the same γ (the light is straight up).
+    const int left = luminance(im, c - 7, y), right = luminance(im, c + 6, y);
+    if (left == 0 && right == 0) continue;  // below black in both: nothing to compare
+    // Only where the models differ by more than 10 %: 8-bit levels resolve that in the
+    // dark part (the log mapping gives several levels per 10 % there), not 1 %.
+    if (!(exact > 1.1 * dipole || dipole > 1.1 * exact)) continue;
+    ++predicted;
+    exact_higher += exact > dipole;
+    agreed += exact > dipole ? left > right : left < right;
+  }
+  INFO(predicted << " rows where the models differ by > 10 %, exact above in " << exact_higher);
+  REQUIRE(predicted >= 10);
+  CHECK(agreed == predicted);
+  // The physics (what the table says for Skin1 at 10 mm): past the terminator light
+  // reaches farther round a small sphere than the flat dipole lets it.
+  CHECK(exact_higher == predicted);
+}
+
+TEST_CASE("render and screenshot take --light", "[viewer][render][light][cli]") {
+  const std::string path = std::string(SSS_TEST_OUTPUT_DIR) + "/render_light.png";
+  std::ostringstream out, err;
+  REQUIRE(cli::run({"render", "--material", "Skin1", "--radius", "10", "--width", "48",
+                    "--height", "48", "--light", "90", "--out", path},
+                   out, err) == 0);
+  CHECK_THAT(err.str(), Catch::Contains("a distant light 90 deg from the view"));
+  CHECK(out.str().empty());
+  int w = 0, h = 0;
+  const std::vector<unsigned char> lit = read_png(path, w, h);
+  REQUIRE(lit.size() == 48u * 48u * 4u);
+  // Lit from the top: the top of the disk outshines its bottom in both halves.
+  const Image im{w, h, lit, ""};
+  CHECK(luminance(im, 14, 10) > luminance(im, 14, 38));
+  CHECK(luminance(im, 34, 10) > luminance(im, 34, 38));
+  const std::string shot = std::string(SSS_TEST_OUTPUT_DIR) + "/screenshot_light.png";
+  std::ostringstream out2, err2;
+  REQUIRE(cli::run({"screenshot", "--material", "Skin1", "--radius", "10", "--width", "700",
+                    "--height", "440", "--light", "60", "--out", shot},
+                   out2, err2) == 0);
+  CHECK(read_png(shot, w, h).size() == 700u * 440u * 4u);
+}
+
+TEST_CASE("lit_frame_milliseconds renders frames with a moving light", "[viewer][render][light]") {
+  const LitTable table = make_lit_table(rgb_of("Potato"), 10.0);
+  const double ms = lit_frame_milliseconds(table, 64, 64, 5);
+  CHECK(ms > 0);
+  CHECK(ms < 5000);  // llvmpipe draws 64×64 in well under a millisecond; 5 s means it hung
+}
+
+TEST_CASE("the sphere camera: orbit, zoom about a point, the light's angles",
+          "[viewer][render][camera]") {
+  gl::SphereCamera cam;
+  CHECK(cam.home_orientation());
+  // A drag across one sphere radius on screen turns the sphere by one radian.
+  const double radius_px = 1 / cam.radii_per_pixel(200, 100);
+  cam.orbit(radius_px, 0, 200, 100);
+  const gl::Vec3 entry = cam.to_camera({0, 0, 1});  // the front pole moved right
+  CHECK(entry.x == Approx(std::sin(1.0)).margin(1e-12));
+  CHECK(entry.z == Approx(std::cos(1.0)).margin(1e-12));
+  const gl::Vec3 back = cam.to_world(entry);
+  CHECK(back.z == Approx(1).margin(1e-12));
+  // Zooming keeps the image point under the cursor where it was.
+  const auto before = cam.image_point(150, 30, 200, 100);
+  cam.zoom_about(3, 150, 30, 200, 100);
+  const auto after = cam.image_point(150, 30, 200, 100);
+  CHECK(after[0] == Approx(before[0]).margin(1e-12));
+  CHECK(after[1] == Approx(before[1]).margin(1e-12));
+  CHECK(cam.zoom == Approx(3));
+  // light_angles inverts light_direction (azimuth 0 is the image top).
+  const gl::Vec3 l = gl::light_direction(90, 0);
+  CHECK(l.y == Approx(1));
+  double polar = 0, azimuth = 0;
+  gl::light_angles(gl::light_direction(123, -40), &polar, &azimuth);
+  CHECK(polar == Approx(123));
+  CHECK(azimuth == Approx(-40));
+  // Over the rim the drag map reaches the far pole.
+  CHECK(gl::SphereCamera::normal_through({2, 0}).z == Approx(-1));
+  CHECK(gl::SphereCamera::normal_through({0, 1}).y == Approx(1));
+}
+
+TEST_CASE("the window's pencil table: fine enough to zoom into, and the glow's extent",
+          "[viewer][render][camera]") {
+  const std::vector<Medium> rgb = rgb_of("Skin1");
+  const double radius = 300;
+  const std::size_t n = zoomable_table_samples(rgb, radius, 200, M_PI);
+  // At s = z0 (the profile's own scale near the entry) the step of θ = π t² stays below
+  // z0/12 for every channel, unless the 8192-sample cap is reached.
+  for (const Medium& m : rgb) {
+    const double z0 = derive(m).z0_mm, t = std::sqrt(z0 / (M_PI * radius));
+    const double step = radius * M_PI * (std::pow(t + 1.0 / double(n - 1), 2) - t * t);
+    INFO("sigma_s " << m.sigma_s_per_mm << ", " << n << " samples");
+    CHECK((step <= z0 / 12 || n == 8192));
+  }
+  const SphereTable table = make_sphere_table(rgb, radius, n, {}, nullptr, M_PI);
+  CHECK(table.theta_max_rad == M_PI);
+  // On a 300 mm sphere the glow (down to 1e-4 of its peak) is centimetres across: a
+  // small cap, which the default framing zooms to; on 10 mm Potato it is most of the
+  // visible hemisphere.
+  const double glow = glow_half_angle_rad(table, 1e-4);
+  CHECK(glow * radius > 5);    // mm: more than a few of Skin1's diffusion lengths (≤ 4 mm)
+  CHECK(glow * radius < 100);  // mm: far inside the 940 mm half circumference
+  const SphereTable potato = make_sphere_table(rgb_of("Potato"), 10, 512, {}, nullptr, M_PI);
+  CHECK(glow_half_angle_rad(potato, 1e-4) > 1.0);
 }

@@ -5,24 +5,76 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include "app/figure_export.h"
 #include "controls_panel.h"
 #include "speed_panel.h"
+#include "sphere_toolbar.h"
 
 #include <stdexcept>
 #include "opencl_series.h"
 
 namespace sss {
 
-bool ExplorerApp::init(const gl::Api& api, bool synchronous, std::string* error) {
+namespace {
+
+// The pencil beam's default framing: the cap where the glow is at least this fraction of
+// its peak. Drago's mapping (bias 0.85) shows 1e-4 of the peak as about 22 of 255 levels
+// at exposure 0, just above black, so the frame's edge is where the glow fades out.
+constexpr double kGlowFraction = 1e-4;
+
+// The three panels tile the window.
+constexpr ImGuiWindowFlags kFixedWindow =
+    ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
+
+}  // namespace
+
+bool ExplorerApp::init(const gl::Api& api, bool synchronous, std::string* error,
+                       std::function<void()> on_result) {
   api_ = &api;
   if (!sphere_.init(api, error) || !mc_sphere_.init(api, error) || !imgui_.init(api, error))
     return false;
-  if (!synchronous) worker_ = std::make_unique<ComputeWorker>();
+  if (!synchronous) worker_ = std::make_unique<ComputeWorker>(std::move(on_result));
   reflectance_view_.y_decades = 8;
   ratio_view_.log_y = false;
+  terminator_view_.y_decades = 8;
+  terminator_view_.hover_x_format = terminator_ratio_view_.hover_x_format = "gamma = %.4g deg";
+  terminator_ratio_view_.log_y = false;
   return true;
+}
+
+bool ExplorerApp::animating() const {
+  const ImGuiIO& io = ImGui::GetIO();
+  bool mouse_held = false;
+  for (bool down : io.MouseDown) mouse_held |= down;
+  return busy() || mc_.running() || speed_.data(params).running || figures_.running() ||
+         sphere_held_ || mouse_held || ImGui::IsAnyItemActive();
+}
+
+gl::Vec3 ExplorerApp::light_direction() const {
+  return gl::light_direction(params.light_polar_deg, params.light_azimuth_deg);
+}
+
+void ExplorerApp::orbit_camera(double dx_px, double dy_px, double view_width, double view_height) {
+  camera_.orbit(dx_px, dy_px, view_width, view_height);
+  camera_auto_ = false;
+}
+
+void ExplorerApp::zoom_camera(double factor, double px, double py, double view_width,
+                              double view_height) {
+  camera_.zoom_about(factor, px, py, view_width, view_height);
+  camera_auto_ = false;
+}
+
+void ExplorerApp::frame_default() {
+  camera_auto_ = true;
+  framed_source_ = params.sphere_source;
+  if (params.sphere_source == ui::ExplorerParams::pencil_beam && shown_ && shown_->has_sphere)
+    camera_.frame_cap(glow_half_angle_rad(shown_->table, kGlowFraction));
+  else
+    camera_.reset();
 }
 
 void ExplorerApp::request(bool preview) {
@@ -30,9 +82,11 @@ void ExplorerApp::request(bool preview) {
   r.params = params;
   r.preview = preview;
   r.generation = ++generation_;
+  r.lit = params.sphere_source == ui::ExplorerParams::distant_light;
   const float fb_scale = ImGui::GetIO().DisplayFramebufferScale.x;
-  r.table_samples = table_samples_for(std::max(64.0f, sphere_rect_[2] * fb_scale * 0.46f));
+  r.sphere_radius_px = std::max(64.0f, sphere_rect_[2] * fb_scale * 0.46f);
   requested_ = params;
+  requested_lit_ = r.lit;
   status_.computing = true;
   if (worker_) {
     worker_->submit(r);
@@ -52,6 +106,7 @@ void ExplorerApp::adopt(ComputeResult result) {
   status_.summary = result.summary;
   shown_ = std::move(result);
   uploaded_ = false;
+  if (camera_auto_) frame_default();  // a new radius moves the glow's edge
 }
 
 void ExplorerApp::update_monte_carlo() {
@@ -156,7 +211,9 @@ void ExplorerApp::build_ui() {
     // ImGui 1.86 indexes keys by the platform's codes (GLFW's here).
     if (ImGui::IsKeyPressed(GLFW_KEY_F1) || ImGui::IsKeyPressed(GLFW_KEY_H)) show_help = !show_help;
     if (ImGui::IsKeyPressed(GLFW_KEY_F2)) show_speed = !show_speed;
-    if (ImGui::IsKeyPressed(GLFW_KEY_R)) reflectance_view_.auto_fit = ratio_view_.auto_fit = true;
+    if (ImGui::IsKeyPressed(GLFW_KEY_R))
+      for (ui::PlotView* v : {&reflectance_view_, &ratio_view_, &terminator_view_, &terminator_ratio_view_})
+        v->auto_fit = true;
     if (ImGui::IsKeyPressed(GLFW_KEY_KP_ADD) || ImGui::IsKeyPressed(GLFW_KEY_EQUAL))
       params.exposure = std::min(8.0f, params.exposure + 0.5f);
     if (ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT) || ImGui::IsKeyPressed(GLFW_KEY_MINUS))
@@ -166,12 +223,10 @@ void ExplorerApp::build_ui() {
   const float ui_scale = ImGui::GetFontSize() / 13.0f;  // 13 px: ImGui's default font
   const float left = std::clamp(w * 0.32f, 300.0f * ui_scale, 460.0f * ui_scale);
   const float sphere_side = std::min(left, h * 0.5f);
-  const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                 ImGuiWindowFlags_NoCollapse;
 
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(ImVec2(left, h - sphere_side));
-  ImGui::Begin("Controls", nullptr, fixed);
+  ImGui::Begin("Controls", nullptr, kFixedWindow);
   ImGui::PushItemWidth(-150);
   // OpenCL is touched only once the user picks it: a CPU session never loads an ICD.
   if (params.backend == 1 && opencl_devices_ < 0)
@@ -189,52 +244,11 @@ void ExplorerApp::build_ui() {
 
   ImGui::SetNextWindowPos(ImVec2(0, h - sphere_side));
   ImGui::SetNextWindowSize(ImVec2(left, sphere_side));
-  ImGui::Begin("Sphere: left exact, right dipole", nullptr, fixed | ImGuiWindowFlags_NoBackground);
-  const ImVec2 at = ImGui::GetCursorScreenPos(), room = ImGui::GetContentRegionAvail();
-  sphere_rect_[0] = at.x;
-  sphere_rect_[1] = at.y;
-  sphere_rect_[2] = room.x;
-  sphere_rect_[3] = room.y;
-  if (shown_ && !shown_->has_sphere) ImGui::TextWrapped("Half-space: no sphere to show.");
-  if (mc_sphere_ready_) {  // the split sphere top left, the simulated one bottom right
-    const float side = std::min(room.x, room.y);
-    ImGui::GetWindowDrawList()->AddText(ImVec2(at.x + 0.6f * side, at.y + 0.55f * side),
-                                        IM_COL32(220, 220, 225, 255), "Monte Carlo");
-  }
-  ImGui::End();
+  sphere_panel();
 
   ImGui::SetNextWindowPos(ImVec2(left, 0));
   ImGui::SetNextWindowSize(ImVec2(w - left, h));
-  ImGui::Begin("Reflectance", nullptr, fixed);
-  plot_rect_[0] = ImGui::GetWindowPos().x;
-  plot_rect_[1] = ImGui::GetWindowPos().y;
-  plot_rect_[2] = ImGui::GetWindowSize().x;
-  plot_rect_[3] = ImGui::GetWindowSize().y;
-  const float plot_w = ImGui::GetContentRegionAvail().x;
-  const float plot_h = ImGui::GetContentRegionAvail().y - 2 * ImGui::GetTextLineHeightWithSpacing();
-  static const std::vector<ui::PlotSeries> none;
-  std::vector<ui::PlotSeries> curves;
-  if (shown_) {
-    curves = shown_->reflectance;
-    curves.insert(curves.end(), mc_series_.begin(), mc_series_.end());
-  }
-  if (reflectance_view_.log_x != params.log_distance)  // a zoom may not survive the change
-    reflectance_view_.auto_fit = ratio_view_.auto_fit = true;
-  reflectance_view_.log_x = ratio_view_.log_x = params.log_distance;
-  ui::draw_plot("reflectance", shown_ ? curves : none, reflectance_view_, plot_w,
-                plot_h * 0.62f, "geodesic distance s (mm)", "R (mm^-2, per unit power)");
-  ui::draw_plot("ratio", shown_ ? shown_->ratio : none, ratio_view_, plot_w, plot_h * 0.38f,
-                "geodesic distance s (mm)", "exact / dipole");
-  if (!status_.error.empty()) {
-    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
-    ImGui::TextWrapped("%s (showing the last good result)", status_.error.c_str());
-    ImGui::PopStyleColor();
-  }
-  ImGui::TextWrapped("%s%s", status_.computing ? "[computing] " : "", status_.summary.c_str());
-  const std::string figure = figure_message_.empty() ? figures_.status() : figure_message_;
-  if (!figure.empty()) ImGui::TextDisabled("%s", figure.c_str());
-  if (!mc_message_.empty()) ImGui::TextDisabled("%s", mc_message_.c_str());
-  ImGui::End();
+  plot_panel();
 
   if (show_speed) {
     ImGui::SetNextWindowPos(ImVec2(w - 10, h - 10), ImGuiCond_FirstUseEver, ImVec2(1, 1));
@@ -251,20 +265,160 @@ void ExplorerApp::build_ui() {
     ImGui::Text("+ / -       exposure up / down half a stop");
     ImGui::Text("Ctrl+click  type a slider's value");
     ImGui::Text("wheel       zoom the distance axis; double-click resets");
+    ImGui::Text("sphere      drag: orbit, wheel: zoom, double-click: default framing;");
+    ImGui::Text("            right-drag: move the distant light");
     ImGui::Text("F2          speed/accuracy of each configuration, here");
     ImGui::Text("F12         screenshot to sss-explorer-screenshot.png");
     ImGui::End();
   }
 
-  // Recompute for a change that needs it (not the exposure), and at the end of a drag
-  // for the full-accuracy result.
-  const bool changed = !params.same_computation(requested_);
+  // Recompute for a change that needs it (not the exposure, not the light: uniforms),
+  // and at the end of a drag for the full-accuracy result. The pencil table is always
+  // there; the distant light's only once asked for.
+  const bool lit_missing =
+      params.sphere_source == ui::ExplorerParams::distant_light && !requested_lit_;
+  const bool changed = !params.same_computation(requested_) || lit_missing;
+  if (camera_auto_ && framed_source_ != params.sphere_source) frame_default();
   if (first_ || changed || (was_dragging_ && !c.dragging)) {
     request(c.dragging);
     first_ = false;
   }
   was_dragging_ = c.dragging;
   export_requested |= c.export_figure;
+}
+
+void ExplorerApp::sphere_panel() {
+  ImGui::Begin("Sphere: left exact, right dipole", nullptr,
+               kFixedWindow | ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoScrollbar |
+                   ImGuiWindowFlags_NoScrollWithMouse);
+  const ui::SphereToolbarResult bar = ui::draw_sphere_toolbar(params, kGlowFraction);
+  const bool lit = params.sphere_source == ui::ExplorerParams::distant_light;
+  if (bar.fit_glow) frame_default();
+  if (bar.whole_sphere) {
+    camera_.reset();
+    camera_auto_ = lit;  // the light's default framing is the whole sphere
+  }
+  const ImVec2 at = ImGui::GetCursorScreenPos(), room = ImGui::GetContentRegionAvail();
+  sphere_rect_[0] = at.x;
+  sphere_rect_[1] = at.y;
+  sphere_rect_[2] = room.x;
+  sphere_rect_[3] = room.y;
+  // The split sphere fills the panel, or 0.72 of its side top left beside the Monte Carlo
+  // sphere (0.42, bottom right).
+  const float side = std::min(room.x, room.y);
+  const float view = mc_sphere_ready_ ? 0.72f * side : 0.0f;
+  view_rect_[0] = at.x;
+  view_rect_[1] = at.y;
+  view_rect_[2] = mc_sphere_ready_ ? view : room.x;
+  view_rect_[3] = mc_sphere_ready_ ? view : room.y;
+  if (shown_ && !shown_->has_sphere) ImGui::TextWrapped("Half-space: no sphere to show.");
+  if (mc_sphere_ready_)
+    ImGui::GetWindowDrawList()->AddText(ImVec2(at.x + 0.6f * side, at.y + 0.55f * side),
+                                        IM_COL32(220, 220, 225, 255), "Monte Carlo");
+  if (room.x > 8 && room.y > 8) {
+    // The camera and the light change uniforms only: nothing here asks for a computation.
+    ImGui::SetCursorScreenPos(at);
+    ImGui::InvisibleButton("sphere view", ImVec2(view_rect_[2], view_rect_[3]),
+                           ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+    const ImGuiIO& io = ImGui::GetIO();
+    const double vw = view_rect_[2], vh = view_rect_[3];
+    const double mx = io.MousePos.x - view_rect_[0], my = io.MousePos.y - view_rect_[1];
+    sphere_held_ = ImGui::IsItemActive();
+    if (ImGui::IsItemHovered() && io.MouseWheel != 0)
+      zoom_camera(std::pow(1.2, io.MouseWheel), mx, my, vw, vh);
+    if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(0)) frame_default();
+    if (sphere_held_ && ImGui::IsMouseDown(0) && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0))
+      orbit_camera(io.MouseDelta.x, io.MouseDelta.y, vw, vh);
+    if (lit && sphere_held_ && ImGui::IsMouseDown(1)) {  // the point under the cursor faces the light
+      const gl::Vec3 towards = camera_.to_world(
+          gl::SphereCamera::normal_through(camera_.image_point(mx, my, vw, vh)));
+      double polar = 0, azimuth = 0;
+      gl::light_angles(towards, &polar, &azimuth);
+      params.light_polar_deg = static_cast<float>(polar);
+      params.light_azimuth_deg = static_cast<float>(azimuth);
+    }
+    if (shown_ && shown_->has_sphere) {  // the scale of a zoomed view
+      char field[64];
+      std::snprintf(field, sizeof field, "view %.3g mm across",
+                    vw * camera_.radii_per_pixel(vw, vh) * shown_->params.radius_mm);
+      ImGui::GetWindowDrawList()->AddText(
+          ImVec2(at.x + 4, at.y + float(vh) - ImGui::GetTextLineHeight() - 2),
+          IM_COL32(170, 170, 180, 255), field);
+    }
+    if (lit && shown_ && shown_->has_sphere) {
+      // The sub-light point: filled where it faces the camera, a ring behind the sphere.
+      const gl::Vec3 l = camera_.to_camera(light_direction());
+      const double k = camera_.radii_per_pixel(vw, vh);
+      const ImVec2 mark(float(view_rect_[0] + 0.5 * vw + (l.x - camera_.centre[0]) / k),
+                        float(view_rect_[1] + 0.5 * vh - (l.y - camera_.centre[1]) / k));
+      ImDrawList* draw = ImGui::GetWindowDrawList();
+      const float r = 5 * ImGui::GetFontSize() / 13.0f;
+      draw->PushClipRect(at, ImVec2(at.x + float(vw), at.y + float(vh)), true);
+      if (l.z >= 0) draw->AddCircleFilled(mark, r, IM_COL32(255, 220, 90, 230));
+      draw->AddCircle(mark, r + 1, IM_COL32(255, 220, 90, 255), 16, 1.5f);
+      draw->PopClipRect();
+    }
+  }
+  ImGui::End();
+}
+
+void ExplorerApp::plot_panel() {
+  ImGui::Begin("Reflectance", nullptr, kFixedWindow);
+  plot_rect_[0] = ImGui::GetWindowPos().x;
+  plot_rect_[1] = ImGui::GetWindowPos().y;
+  plot_rect_[2] = ImGui::GetWindowSize().x;
+  plot_rect_[3] = ImGui::GetWindowSize().y;
+  const bool lit = params.sphere_source == ui::ExplorerParams::distant_light;
+  const float spacing = ImGui::GetStyle().ItemSpacing.x;
+  // With the distant light, the terminator plots stand beside the profiles.
+  const float all_w = ImGui::GetContentRegionAvail().x;
+  const float plot_w = lit ? (all_w - spacing) / 2 : all_w;
+  const float plot_h = ImGui::GetContentRegionAvail().y - 2 * ImGui::GetTextLineHeightWithSpacing();
+  static const std::vector<ui::PlotSeries> none;
+  std::vector<ui::PlotSeries> curves;
+  if (shown_) {
+    curves = shown_->reflectance;
+    curves.insert(curves.end(), mc_series_.begin(), mc_series_.end());
+  }
+  if (reflectance_view_.log_x != params.log_distance)  // a zoom may not survive the change
+    reflectance_view_.auto_fit = ratio_view_.auto_fit = true;
+  reflectance_view_.log_x = ratio_view_.log_x = params.log_distance;
+  ImGui::BeginGroup();
+  ui::draw_plot("reflectance", shown_ ? curves : none, reflectance_view_, plot_w,
+                plot_h * 0.62f, "geodesic distance s (mm)", "R (mm^-2, per unit power)");
+  ui::draw_plot("ratio", shown_ ? shown_->ratio : none, ratio_view_, plot_w, plot_h * 0.38f,
+                "geodesic distance s (mm)", "exact / dipole");
+  ImGui::EndGroup();
+  if (lit) {
+    ImGui::SameLine();
+    ImGui::BeginGroup();
+    const bool ready = lit_shown();
+    const float toggle_h = ImGui::GetFrameHeightWithSpacing();
+    ImGui::Checkbox("log B", &params.log_terminator);
+    ImGui::SameLine();
+    ImGui::TextDisabled(ready ? "distant light: exact solid, dipole dashed, local dotted"
+                        : shown_ && !shown_->has_sphere ? "half-space: no terminator to show"
+                                                        : "distant light: computing...");
+    if (terminator_view_.log_y != params.log_terminator) terminator_view_.auto_fit = true;
+    terminator_view_.log_y = params.log_terminator;
+    ui::draw_plot("terminator", ready ? shown_->terminator : none, terminator_view_, plot_w,
+                  plot_h * 0.62f - toggle_h, "angle to the light gamma (deg)",
+                  "B / E0 (exitance per irradiance)");
+    ui::draw_plot("terminator ratio", ready ? shown_->terminator_ratio : none,
+                  terminator_ratio_view_, plot_w, plot_h * 0.38f,
+                  "angle to the light gamma (deg)", "exact / dipole");
+    ImGui::EndGroup();
+  }
+  if (!status_.error.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
+    ImGui::TextWrapped("%s (showing the last good result)", status_.error.c_str());
+    ImGui::PopStyleColor();
+  }
+  ImGui::TextWrapped("%s%s", status_.computing ? "[computing] " : "", status_.summary.c_str());
+  const std::string figure = figure_message_.empty() ? figures_.status() : figure_message_;
+  if (!figure.empty()) ImGui::TextDisabled("%s", figure.c_str());
+  if (!mc_message_.empty()) ImGui::TextDisabled("%s", mc_message_.c_str());
+  ImGui::End();
 }
 
 std::vector<std::string> ExplorerApp::export_figure(const std::vector<unsigned char>& rgba,
@@ -299,23 +453,36 @@ void ExplorerApp::render(int fb_width, int fb_height) {
   if (shown_ && shown_->has_sphere && sphere_rect_[2] > 8 && sphere_rect_[3] > 8) {
     if (!uploaded_) {
       sphere_.upload(shown_->table);
+      if (shown_->has_lit) sphere_.upload(shown_->lit_table);
       uploaded_ = true;
     }
     gl.Disable(GL_BLEND);
-    const int x = static_cast<int>(sphere_rect_[0] * scale.x);
-    const int w = static_cast<int>(sphere_rect_[2] * scale.x);
-    const int h = static_cast<int>(sphere_rect_[3] * scale.y);
-    const int y = static_cast<int>(fb_height - (sphere_rect_[1] + sphere_rect_[3]) * scale.y);
-    if (!mc_sphere_ready_) {
-      sphere_.draw(x, y, w, h, params.exposure);
-    } else {  // 0.72 of the side top left, the simulation's 0.42 bottom right: no overlap
-      const int side = std::min(w, h), big = int(0.72 * side), small = int(0.42 * side);
-      sphere_.draw(x, y + h - big, big, big, params.exposure);
+    // Framebuffer pixels, origin bottom left, of an ImGui rectangle.
+    auto viewport = [&](const float* r, int* out) {
+      out[0] = static_cast<int>(r[0] * scale.x);
+      out[1] = static_cast<int>(fb_height - (r[1] + r[3]) * scale.y);
+      out[2] = static_cast<int>(r[2] * scale.x);
+      out[3] = static_cast<int>(r[3] * scale.y);
+    };
+    int v[4], panel[4];
+    viewport(view_rect_, v);
+    viewport(sphere_rect_, panel);
+    if (lit_shown())
+      sphere_.draw_lit(v[0], v[1], v[2], v[3], params.exposure, camera_, light_direction());
+    else
+      sphere_.draw(v[0], v[1], v[2], v[3], params.exposure, camera_);
+    if (mc_sphere_ready_) {  // 0.42 of the side bottom right: no overlap with the 0.72
+      const int side = std::min(panel[2], panel[3]), small = int(0.42 * side);
       if (!mc_uploaded_) {
         mc_sphere_.upload(mc_table_);
         mc_uploaded_ = true;
       }
-      mc_sphere_.draw(x + side - small, y + h - side, small, small, params.exposure);
+      // Its table covers the hemisphere seen along the beam: the zoom, not the orbit.
+      gl::SphereCamera along_beam;
+      along_beam.zoom = camera_.zoom;
+      along_beam.centre = camera_.centre;
+      mc_sphere_.draw(panel[0] + side - small, panel[1] + panel[3] - side, small, small,
+                      params.exposure, along_beam);
     }
   }
   imgui_.render(ImGui::GetDrawData(), fb_width, fb_height);

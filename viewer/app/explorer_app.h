@@ -3,6 +3,7 @@
 // this class builds the UI and draws it with the GL renderers.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -19,7 +20,10 @@ namespace sss {
 class ExplorerApp {
  public:
   // synchronous: compute on the calling thread (headless screenshots, tests).
-  bool init(const gl::Api& api, bool synchronous, std::string* error);
+  // on_result, when given, runs on the worker's thread as each result is ready (the
+  // window wakes its event loop with it).
+  bool init(const gl::Api& api, bool synchronous, std::string* error,
+            std::function<void()> on_result = {});
   // Between ImGui::NewFrame() and ImGui::Render().
   void build_ui();
   // After ImGui::Render(): the sphere into its panel's rectangle, then the UI.
@@ -29,6 +33,22 @@ class ExplorerApp {
   const ui::ExplorerStatus& status() const { return status_; }
   const ComputeResult* shown() const { return shown_ ? &*shown_ : nullptr; }
   bool busy() const { return worker_ && worker_->busy(); }
+  // Whether the next frames change on their own (a computation in flight, Monte Carlo
+  // sampling, a measurement or figure running, a drag held): the window polls while this
+  // holds and otherwise sleeps until an event.
+  bool animating() const;
+  // The sphere view's camera; user_camera() once the user has orbited or zoomed (until
+  // then each result is framed by default: the glow for the pencil beam, else the whole
+  // sphere).
+  const gl::SphereCamera& camera() const { return camera_; }
+  bool user_camera() const { return !camera_auto_; }
+  // What a drag and the wheel on the sphere do (pixels of the sphere's view square).
+  void orbit_camera(double dx_px, double dy_px, double view_width, double view_height);
+  void zoom_camera(double factor, double px, double py, double view_width, double view_height);
+  // The default framing for the shown result and source (what double-click restores).
+  void frame_default();
+  // The direction towards the light, world coordinates (from params).
+  gl::Vec3 light_direction() const;
   std::uint64_t requested_generation() const { return generation_; }
   bool show_help = false;
   bool show_speed = false;  // the speed/accuracy window (F2)
@@ -48,6 +68,11 @@ class ExplorerApp {
   void request(bool preview);
   void adopt(ComputeResult result);
   void update_monte_carlo();  // (re)start or stop sampling; fold the latest photons in
+  void sphere_panel();        // the sphere window: framing buttons, camera and light input
+  void plot_panel();          // the plot window: profiles, and the terminator plots
+  bool lit_shown() const {    // the distant light is selected and computed
+    return params.sphere_source == ui::ExplorerParams::distant_light && shown_ && shown_->has_lit;
+  }
 
   const gl::Api* api_ = nullptr;
   gl::SphereRenderer sphere_;
@@ -67,12 +92,18 @@ class ExplorerApp {
   SphereTable mc_table_;
   std::optional<ComputeResult> shown_;  // the last good result
   ui::ExplorerStatus status_;
-  ui::PlotView reflectance_view_, ratio_view_;
+  ui::PlotView reflectance_view_, ratio_view_, terminator_view_, terminator_ratio_view_;
   std::uint64_t generation_ = 0;
   ui::ExplorerParams requested_;
+  bool requested_lit_ = false;  // the last request asked for the distant light too
   bool was_dragging_ = false, first_ = true, uploaded_ = false;
+  gl::SphereCamera camera_;
+  bool camera_auto_ = true;     // the user has not moved the camera since the last reset
+  bool sphere_held_ = false;    // a mouse drag on the sphere in progress
+  int framed_source_ = -1;      // the source the default framing was made for
   int opencl_devices_ = -1;  // not yet enumerated
-  float sphere_rect_[4] = {0, 0, 0, 0};  // x, y, w, h in ImGui pixels
+  float sphere_rect_[4] = {0, 0, 0, 0};  // x, y, w, h in ImGui pixels: the sphere panel
+  float view_rect_[4] = {0, 0, 0, 0};    // the split sphere's own square within it
   float plot_rect_[4] = {0, 0, 0, 0};
 };
 

@@ -22,6 +22,46 @@ unsigned colour(int channel, bool rgb) {
   return rgb ? rgb_colours[channel] : IM_COL32(230, 230, 230, 255);
 }
 
+const char* channel_name(std::size_t channel, bool rgb) {
+  return rgb ? (channel == 0 ? "r" : channel == 1 ? "g" : "b") : "";
+}
+
+// B(γ)/E0 per channel and the lit sphere's table, from one call to the core; the
+// terminator plot: exact solid, the paper's dipole dashed, the local model dotted, and
+// exact/dipole against γ. The full result takes the core's defaults (every 2° plus the
+// terminator's samples, interpolation error ~2e-4 of B where B is smooth); a preview
+// every 4° (four times that) at a looser series tolerance.
+void compute_lit(const std::vector<Medium>& media, double radius, bool rgb, bool preview,
+                 const std::atomic<bool>* cancel, SeriesSummer* summer, ComputeResult& r) {
+  LitOptions options;
+  options.cancel = cancel;
+  if (preview) options.tolerance = 1e-5;
+  const std::vector<double> angles =
+      preview ? lit_table_angles_deg(media, radius, 46) : lit_table_angles_deg(media, radius);
+  r.lit = lit_profiles(media, radius, angles, options, summer);
+  r.lit_table = make_lit_table(r.lit);
+  r.has_lit = true;
+  for (std::size_t c = 0; c < r.lit.size(); ++c) {
+    const LitProfile& pr = r.lit[c];
+    const std::string name = channel_name(c, rgb);
+    const unsigned col = colour(int(c), rgb);
+    ui::PlotSeries exact{"exact " + name, col, false, pr.angle_deg, {}};
+    ui::PlotSeries dipole{"dipole " + name, col, true, pr.angle_deg, pr.dipole};
+    ui::PlotSeries local{"local " + name, col, false, pr.angle_deg, pr.local};
+    local.dotted = true;
+    ui::PlotSeries ratio{"exact/dipole " + name, col, false, pr.angle_deg, {}};
+    for (std::size_t i = 0; i < pr.angle_deg.size(); ++i) {
+      const bool ok = pr.significant(i);  // unresolved values are not drawn
+      exact.y.push_back(ok ? pr.exact[i] : NAN);
+      ratio.y.push_back(ok && pr.dipole[i] > 0 ? pr.exact[i] / pr.dipole[i] : NAN);
+    }
+    r.terminator.push_back(std::move(exact));
+    r.terminator.push_back(std::move(dipole));
+    r.terminator.push_back(std::move(local));
+    r.terminator_ratio.push_back(std::move(ratio));
+  }
+}
+
 std::vector<Medium> media_of(const ui::ExplorerParams& p) {
   std::vector<Medium> m;
   const int n = p.rgb ? 3 : 1;
@@ -81,7 +121,7 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
     for (std::size_t c = 0; c < profiles.size(); ++c) {
       const Profile& pr = profiles[c];
       terms = std::max(terms, pr.terms);
-      const char* name = p.rgb ? (c == 0 ? "r" : c == 1 ? "g" : "b") : "";
+      const char* name = channel_name(c, p.rgb);
       ui::PlotSeries exact{std::string("exact ") + name, colour(int(c), p.rgb), false, s, {}};
       ui::PlotSeries dipole{std::string("dipole ") + name, colour(int(c), p.rgb), true, s, pr.dipole};
       ui::PlotSeries ratio{std::string("exact/dipole ") + name, colour(int(c), p.rgb), false, s, {}};
@@ -105,11 +145,18 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
     if (r.has_sphere) {
       std::vector<Medium> rgb = media;
       while (rgb.size() < 3) rgb.push_back(rgb[0]);
-      r.table = make_sphere_table(rgb, radius, request.preview ? request.table_samples / 2 + 2
-                                                             : request.table_samples,
-                                  options, summer.get());
+      // Over [0, π]: an orbiting camera sees the far side; fine enough to zoom into.
+      const std::size_t n = zoomable_table_samples(rgb, radius, request.sphere_radius_px, M_PI);
+      r.table = make_sphere_table(rgb, radius, request.preview ? n / 2 + 2 : n, options,
+                                  summer.get(), M_PI);
     }
     const std::size_t table_below = r.has_sphere ? r.table.below_error : 0;
+    double lit_ms = 0;
+    if (request.lit && r.has_sphere) {
+      const auto lit_start = std::chrono::steady_clock::now();
+      compute_lit(media, radius, p.rgb, request.preview, cancel, summer.get(), r);
+      lit_ms = std::chrono::duration<double>(std::chrono::steady_clock::now() - lit_start).count() * 1e3;
+    }
     r.milliseconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * 1e3;
     char text[512];
@@ -122,6 +169,11 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
     if (std::isfinite(unresolved_from)) {
       std::snprintf(text, sizeof text, "; exact below its error bound from s = %.3g mm (not drawn)",
                     unresolved_from);
+      r.summary += text;
+    }
+    if (r.has_lit) {
+      std::snprintf(text, sizeof text, "; distant light: %zu angles, %.1f ms, %zu terms",
+                    r.lit_table.samples(), lit_ms, r.lit_table.terms);
       r.summary += text;
     }
     if (table_below) {
@@ -137,7 +189,8 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
   return r;
 }
 
-ComputeWorker::ComputeWorker() : thread_([this] { run(); }) {}
+ComputeWorker::ComputeWorker(std::function<void()> on_finished)
+    : on_finished_(std::move(on_finished)), thread_([this] { run(); }) {}
 
 ComputeWorker::~ComputeWorker() {
   {
@@ -190,6 +243,11 @@ void ComputeWorker::run() {
     working_ = false;
     // Newer than what is waiting to be shown: replace it (latest wins).
     if (result && (!done_ || done_->generation < result->generation)) done_ = std::move(result);
+    if (on_finished_) {
+      lock.unlock();
+      on_finished_();
+      lock.lock();
+    }
   }
 }
 

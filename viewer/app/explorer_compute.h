@@ -5,6 +5,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -19,7 +20,9 @@ namespace sss {
 struct ComputeRequest {
   ui::ExplorerParams params;
   bool preview = false;            // while dragging: tolerance 1e-8, fewer samples
-  std::size_t table_samples = 512; // sized to the sphere's pixels
+  double sphere_radius_px = 236;   // the sphere's radius on screen, at zoom 1
+  // Also the sphere under a distant light and the terminator plot (PHYSICS.md §7).
+  bool lit = false;
   std::uint64_t generation = 0;
 };
 
@@ -31,7 +34,13 @@ struct ComputeResult {
   std::vector<ui::PlotSeries> reflectance, ratio;
   std::vector<Profile> profiles;   // per channel, at the curves' distances (for export)
   bool has_sphere = false;         // false for the half-space
-  SphereTable table;
+  SphereTable table;               // over θ in [0, π]: every orbit and zoom of the view
+  // When the request asked for it (finite radius only): B(γ)/E0 per channel at the lit
+  // table's angles, that table, and the terminator plot drawn from the same profiles.
+  bool has_lit = false;
+  std::vector<LitProfile> lit;
+  LitTable lit_table;
+  std::vector<ui::PlotSeries> terminator, terminator_ratio;
   double milliseconds = 0;
   std::string summary;
 };
@@ -43,7 +52,8 @@ ComputeResult compute_explorer(const ComputeRequest& request,
 
 class ComputeWorker {
  public:
-  ComputeWorker();
+  // on_finished, when given, runs on the worker's thread after each finished result.
+  explicit ComputeWorker(std::function<void()> on_finished = {});
   ~ComputeWorker();
   // Replaces any request not yet started, and cancels the one in progress unless both
   // are previews (then the running preview finishes, so dragging keeps showing results).
@@ -60,6 +70,7 @@ class ComputeWorker {
   std::optional<ComputeResult> done_;
   bool working_ = false, working_preview_ = false, stop_ = false;
   std::atomic<bool> cancel_{false};  // set when a newer request arrives mid-computation
+  std::function<void()> on_finished_;
   std::thread thread_;
 };
 

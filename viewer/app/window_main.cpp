@@ -7,6 +7,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <imgui.h>
 
+#include <atomic>
 #include <cstdio>
 
 #include "app/explorer_app.h"
@@ -16,6 +17,34 @@ namespace sss {
 namespace {
 
 void* glfw_proc(const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); }
+
+// Idling: a frame costs tens of milliseconds of CPU on a software GL, so the loop draws
+// only when something changed. It sleeps in glfwWaitEvents while nothing moves on its
+// own, and redraws at kAnimatingWaitSeconds while something does (Monte Carlo sampling, a
+// measurement, a figure child, a held drag; a finished computation wakes it at once
+// through glfwPostEmptyEvent). After an input event, or when the animation stops, it
+// draws kSettleFrames frames at once: ImGui shows hover, active and released state a
+// frame after the input that changed them, and lays out text a frame after it resizes.
+constexpr int kSettleFrames = 2;
+constexpr double kAnimatingWaitSeconds = 0.1;
+
+std::atomic<bool> input_arrived{true};  // the callbacks below, or a result, set it
+
+void note_input(GLFWwindow*) { input_arrived = true; }
+void install_input_notes(GLFWwindow* window) {
+  // ImGui's backend installs its callbacks after these and chains to them; 1.86 polls
+  // the cursor position itself, so cursor motion is ours alone.
+  glfwSetCursorPosCallback(window, [](GLFWwindow* w, double, double) { note_input(w); });
+  glfwSetMouseButtonCallback(window, [](GLFWwindow* w, int, int, int) { note_input(w); });
+  glfwSetScrollCallback(window, [](GLFWwindow* w, double, double) { note_input(w); });
+  glfwSetKeyCallback(window, [](GLFWwindow* w, int, int, int, int) { note_input(w); });
+  glfwSetCharCallback(window, [](GLFWwindow* w, unsigned) { note_input(w); });
+  glfwSetCursorEnterCallback(window, [](GLFWwindow* w, int) { note_input(w); });
+  glfwSetWindowFocusCallback(window, [](GLFWwindow* w, int) { note_input(w); });
+  glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { note_input(w); });
+  glfwSetWindowRefreshCallback(window, note_input);
+  glfwSetWindowContentScaleCallback(window, [](GLFWwindow* w, float, float) { note_input(w); });
+}
 
 }  // namespace
 
@@ -51,17 +80,28 @@ int run_window(std::ostream& err) {
   ImGui::GetStyle().ScaleAllSizes(xscale);
   ImGui::GetIO().FontGlobalScale = xscale;
   ImGui::GetIO().IniFilename = nullptr;
+  install_input_notes(window);
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   int status = 0;
   {
     ExplorerApp app;
     std::string error;
-    if (!app.init(api, /*synchronous=*/false, &error)) {
+    const auto result_ready = [] {  // on the worker's thread
+      input_arrived = true;
+      glfwPostEmptyEvent();
+    };
+    if (!app.init(api, /*synchronous=*/false, &error, result_ready)) {
       err << "sss-explorer: " << error << "\n";
       status = 1;
     }
+    int settle = kSettleFrames;
+    bool animating = true;
     while (status == 0 && !glfwWindowShouldClose(window)) {
-      glfwPollEvents();
+      if (settle > 0) glfwPollEvents();
+      else if (animating) glfwWaitEventsTimeout(kAnimatingWaitSeconds);
+      else glfwWaitEvents();
+      if (input_arrived.exchange(false)) settle = kSettleFrames;
+      else if (settle > 0) --settle;
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
       app.build_ui();
@@ -92,6 +132,9 @@ int run_window(std::ostream& err) {
         }
       }
       glfwSwapBuffers(window);
+      const bool still = !app.animating();
+      if (animating && still) settle = kSettleFrames;  // the final state, laid out
+      animating = !still;
     }
   }
   ImGui_ImplGlfw_Shutdown();

@@ -25,13 +25,15 @@ const char* const kScreenshotHelp = R"(NAME
 SYNOPSIS
     sss-explorer screenshot (--material NAME | --sigma-s S[,S,S] --sigma-a A[,A,A])
                             --radius R [--eta E] --width W --height H --out FILE.png
-                            [--exposure EV] [--backend cpu|opencl]
+                            [--exposure EV] [--light THETA] [--backend cpu|opencl]
                             [--precision double|float] [--device N]
 
 DESCRIPTION
     Runs the explorer's own panels and renderers offscreen through OSMesa for a few
     frames, computing synchronously, and writes the window as it would appear. Options
-    as for `render`.
+    as for `render`; with --light the sphere view is in its distant-light mode (the light
+    THETA degrees from the view direction, towards the top) and the terminator plots
+    stand beside the profiles.
 )";
 
 const char* const kRenderHelp = R"(NAME
@@ -40,8 +42,8 @@ const char* const kRenderHelp = R"(NAME
 SYNOPSIS
     sss-explorer render (--material NAME | --sigma-s S[,S,S] --sigma-a A[,A,A])
                         --radius R [--eta E] --width W --height H --out FILE.png
-                        [--exposure EV] [--backend cpu|opencl] [--precision double|float]
-                        [--device N]
+                        [--exposure EV] [--light THETA] [--backend cpu|opencl]
+                        [--precision double|float] [--device N]
 
 DESCRIPTION
     A pencil beam enters the sphere at the image centre along the view direction
@@ -53,6 +55,17 @@ DESCRIPTION
     a table over theta with two samples per pixel of sphere radius, dense near the entry.
     Exact samples below their error bound (far from the entry) are drawn black.
 
+    With --light THETA the sphere is lit instead by a distant collimated light THETA
+    degrees from the view direction, tilted towards the top of the image: 0 lights it from
+    the camera, 90 lights the top half with the terminator along the horizontal centre
+    line and the dark bottom below, 180 lights it from behind. Each half shows B/E0, the
+    exitance per unit irradiance of its model (PHYSICS.md section 7: the kernel integrated
+    over the lit surface with the Fresnel transmittance into the sphere, albedo
+    included), at the angle gamma between the normal and the light, looked up in a table
+    over gamma that is dense around the terminator; a Lambertian exit (radiance B E0/pi)
+    for both halves, the same tone mapping normalised to the brighter peak. The table
+    interpolates linearly between the angles: ~2e-4 of B where B is smooth.
+
 OPTIONS
     --material NAME    a Jensen et al. 2001 material (RGB coefficients), case-insensitive
     --sigma-s LIST     reduced scattering, mm^-1, one value (grey) or r,g,b, in [0.01, 100]
@@ -62,6 +75,8 @@ OPTIONS
     --width W, --height H   image size in pixels, in [16, 8192]
     --out FILE         PNG to write
     --exposure EV      stops added before tone mapping, in [-20, 20]; default 0
+    --light THETA      a distant light THETA degrees from the view direction, towards the
+                       top of the image, in [0, 180]; default: the pencil beam
     --backend, --precision, --device   as for `profile`
 
 EXIT STATUS
@@ -91,6 +106,7 @@ struct Scene {
   long long width = 0, height = 0;
   std::string path, backend = "cpu", precision = "double";
   int device = -1;
+  std::optional<double> light_polar_deg;  // --light: the distant light, else the pencil beam
 };
 
 Scene resolve_scene(const Arguments& a) {
@@ -130,6 +146,10 @@ Scene resolve_scene(const Arguments& a) {
   sc.path = *path;
   sc.exposure = a.number("exposure").value_or(0.0);
   require_in_range("exposure", sc.exposure, -20, 20, "stops");
+  if (const auto light = a.number("light")) {
+    require_in_range("light", *light, 0, 180, "degrees");
+    sc.light_polar_deg = *light;
+  }
   for (const Medium& m : sc.rgb) {
     validate(m);
     validate_radius(m, sc.radius);
@@ -145,9 +165,10 @@ Scene resolve_scene(const Arguments& a) {
   return sc;
 }
 
-const std::vector<std::string> kSceneOptions = {"material", "sigma-s", "sigma-a", "eta",
-                                                "radius",   "width",   "height",  "out",
-                                                "exposure", "backend", "precision", "device"};
+const std::vector<std::string> kSceneOptions = {"material", "sigma-s",   "sigma-a", "eta",
+                                                "radius",   "width",     "height",  "out",
+                                                "exposure", "backend",   "precision",
+                                                "device",   "light"};
 
 }  // namespace
 
@@ -176,6 +197,11 @@ int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std:
     p.backend = sc.backend == "opencl";
     p.precision = sc.precision == "float";
     p.device = std::max(0, sc.device);
+    if (sc.light_polar_deg) {
+      p.sphere_source = ui::ExplorerParams::distant_light;
+      p.light_polar_deg = static_cast<float>(*sc.light_polar_deg);
+      p.light_azimuth_deg = 0;  // towards the top of the (home) view
+    }
     const Image image = screenshot_headless(p, static_cast<int>(sc.width), static_cast<int>(sc.height));
     if (!write_png(sc.path, image.width, image.height, image.rgba)) {
       err << "sss-explorer screenshot: cannot write " << sc.path << "\n";
@@ -291,22 +317,34 @@ int run_render(const std::vector<std::string>& args, std::ostream& out, std::ost
       return 0;
     }
     const Scene sc = resolve_scene(a);
+    const int width = static_cast<int>(sc.width), height = static_cast<int>(sc.height);
+    const float exposure = static_cast<float>(sc.exposure);
+    Image image;
+    std::ostringstream details;  // what was drawn, for the line on stderr
     const auto summer = choose_summer("render", sc.backend, sc.precision, sc.device, err);
-    const double radius_px = 0.46 * static_cast<double>(std::min(sc.width, sc.height));
-    const SphereTable table =
-        make_sphere_table(sc.rgb, sc.radius, table_samples_for(radius_px), {}, summer.get());
-    const Image image = render_sphere_headless(table, static_cast<int>(sc.width),
-                                               static_cast<int>(sc.height),
-                                               static_cast<float>(sc.exposure));
+    if (sc.light_polar_deg) {
+      const LitTable table = make_lit_table(sc.rgb, sc.radius, {}, summer.get());
+      image = render_lit_sphere_headless(table, width, height, exposure, *sc.light_polar_deg);
+      details << "a distant light " << format_number(*sc.light_polar_deg)
+              << " deg from the view, towards the top; left exact, right dipole; "
+              << table.samples() << " table angles, " << table.terms << " series terms, "
+              << table.below_error << " exact samples below their error bound";
+    } else {
+      const double radius_px = 0.46 * static_cast<double>(std::min(sc.width, sc.height));
+      const SphereTable table =
+          make_sphere_table(sc.rgb, sc.radius, table_samples_for(radius_px), {}, summer.get());
+      image = render_sphere_headless(table, width, height, exposure);
+      details << "left exact, right dipole; " << table.samples << " table samples, "
+              << table.terms << " series terms, " << table.below_error
+              << " exact samples below their error bound";
+    }
     if (!write_png(sc.path, image.width, image.height, image.rgba)) {
       err << "sss-explorer render: cannot write " << sc.path << "\n";
       return 1;
     }
     err << "sss-explorer render: wrote " << sc.path << " (" << image.width << "x" << image.height
-        << ", " << sc.what << ", R0 = " << format_number(sc.radius) << " mm; left exact, right "
-        << "dipole; " << table.samples << " table samples, " << table.terms
-        << " series terms, " << table.below_error << " exact samples below their error bound;"
-        << " GL: " << image.renderer << ")\n";
+        << ", " << sc.what << ", R0 = " << format_number(sc.radius) << " mm; " << details.str()
+        << "; GL: " << image.renderer << ")\n";
     return 0;
   });
 }

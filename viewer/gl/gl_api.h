@@ -43,6 +43,7 @@ using ProcLoader = void* (*)(const char* name);
   X(PFNGLUNIFORM1IPROC, Uniform1i)                                                \
   X(PFNGLUNIFORM1FPROC, Uniform1f)                                                \
   X(PFNGLUNIFORM2FPROC, Uniform2f)                                                \
+  X(PFNGLUNIFORM3FPROC, Uniform3f)                                                \
   X(PFNGLUNIFORM4FPROC, Uniform4f)                                                \
   X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                                  \
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                    \

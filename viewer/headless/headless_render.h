@@ -14,7 +14,19 @@ struct Image {
   std::string renderer;             // GL_RENDERER, e.g. llvmpipe
 };
 
-// The split sphere alone. Throws std::runtime_error when no GL context can be made.
+// The split sphere alone under the pencil beam, the paper's view (whole sphere). Throws
+// std::runtime_error when no GL context can be made.
 Image render_sphere_headless(const SphereTable& table, int width, int height, float exposure);
+
+// The split sphere under a distant light `light_polar_deg` from the view direction, tilted
+// towards the top of the image: at 90 the top half is lit and the terminator runs along
+// the horizontal centre line. Home view, whole sphere.
+Image render_lit_sphere_headless(const LitTable& table, int width, int height, float exposure,
+                                 double light_polar_deg);
+
+// For the benchmark: `frames` frames of the lit sphere (width × height, headless, whole
+// sphere), the light's polar angle sweeping 0°..180° between frames — a uniform only, the
+// table uploaded once. Each frame ends with glFinish; returns the median frame time in ms.
+double lit_frame_milliseconds(const LitTable& table, int width, int height, int frames);
 
 }  // namespace sss
