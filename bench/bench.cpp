@@ -31,6 +31,7 @@
 #include <imgui.h>
 
 #include "app/explorer_app.h"
+#include "headless/headless_render.h"
 #include "headless/osmesa_context.h"
 #include "opencl_series.h"
 #include "opencl_mc.h"
@@ -488,6 +489,17 @@ std::string lit_table(int runs) {
                     angles.size(), terms, tolerance, 1e3 * first, 1e3 * median, worst);
       md << line;
     }
+  }
+  md << "\nFrame time while the light is dragged (the table uploaded once, only the light's "
+        "uniform changing; headless OSMesa on llvmpipe, the CPU's rasteriser, so a GPU does "
+        "far better), median of 41 frames:\n\n| R0 (mm) | 256 × 256 (ms) | 512 × 512 (ms) |\n"
+        "|---:|---:|---:|\n";
+  for (double radius : {10.0, 1000.0}) {
+    const sss::LitTable table = sss::make_lit_table(rgb, radius);
+    std::snprintf(line, sizeof line, "| %g | %.1f | %.1f |\n", radius,
+                  sss::lit_frame_milliseconds(table, 256, 256, 41),
+                  sss::lit_frame_milliseconds(table, 512, 512, 41));
+    md << line;
   }
   return md.str();
 }

@@ -24,6 +24,7 @@ add_library(sss_viewer STATIC
   app/figures.cpp
   app/figure_support.cpp
   app/figures/terminator_figure.cpp
+  app/figures/lit_spheres_figure.cpp
   app/figure_launch.cpp
   app/mc_accumulator.cpp
 )

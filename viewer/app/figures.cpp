@@ -543,7 +543,8 @@ Figure mc_validation(const FigureRequest& r) {
 const std::vector<std::string>& figure_names() {
   static const std::vector<std::string> names = {"paper-profiles", "paper-spheres",
                                                  "curvature-map",  "radius-threshold",
-                                                 "mc-validation",  "terminator"};
+                                                 "mc-validation",  "terminator",
+                                                 "lit-spheres"};
   return names;
 }
 
@@ -556,6 +557,7 @@ Figure make_figure(const FigureRequest& r) {
   if (r.name == "radius-threshold") return radius_threshold(r);
   if (r.name == "mc-validation") return mc_validation(r);
   if (r.name == "terminator") return terminator_figure(r);
+  if (r.name == "lit-spheres") return lit_spheres_figure(r);
   throw std::invalid_argument("unknown figure '" + r.name + "'");
 }
 

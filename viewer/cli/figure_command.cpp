@@ -54,6 +54,9 @@ FIGURES
                       RGB at 10 mm, with the colour across the terminator as swatches
                       options: --sigma-s S --sigma-a A --eta E (the paper's medium)
                                --photons N (default 1e6 per case) --seed K
+    lit-spheres       Skin1, Marble and Potato spheres of radius 1 cm under a distant
+                      light at 0, 60 and 90 degrees from the view, left half exact, right
+                      half dipole; options: --radius R (default 10 mm) --exposure EV
     all               every figure above, with its defaults and the options that apply
 
     Every figure writes DIR/NAME.png, DIR/NAME.csv (its data; '#' lines give the
@@ -73,6 +76,7 @@ const std::map<std::string, std::set<std::string>> kFigureOptions = {
     {"radius-threshold", {"distance", "fraction"}},
     {"mc-validation", {"photons", "seed"}},
     {"terminator", {"sigma-s", "sigma-a", "eta", "photons", "seed"}},
+    {"lit-spheres", {"radius", "exposure"}},
 };
 
 const std::map<std::string, std::string> kWhatItShows = {
@@ -96,6 +100,9 @@ const std::map<std::string, std::string> kWhatItShows = {
      "The sphere under ordinary light: the exitance against the angle from the light, across "
      "the terminator where curvature shows most, each model against photon transport, and "
      "Skin1's colour there."},
+    {"lit-spheres",
+     "Skin1, marble and potato spheres of radius 1 cm under a distant light at 0°, 60° and "
+     "90° from the view, the left half exact, the right half dipole."},
 };
 
 std::string figure_list() {
@@ -166,6 +173,10 @@ FigureRequest request_for(const std::string& name, const Arguments& a, bool all)
       if (r.sphere_materials.empty() || r.sphere_materials.size() > 4)
         throw ParameterError("materials", double(r.sphere_materials.size()), "[1, 4] names", "");
     }
+    r.sphere_radius_mm = a.number("radius").value_or(10);
+    r.exposure = float(a.number("exposure").value_or(0));
+    require_in_range("exposure", r.exposure, -8, 8, "stops");
+  } else if (name == "lit-spheres") {
     r.sphere_radius_mm = a.number("radius").value_or(10);
     r.exposure = float(a.number("exposure").value_or(0));
     require_in_range("exposure", r.exposure, -8, 8, "stops");
