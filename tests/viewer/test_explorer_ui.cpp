@@ -253,6 +253,30 @@ TEST_CASE("explorer: the Monte Carlo checkbox samples progressively beside the c
   CHECK(t.app.monte_carlo_photons() == 0);
 }
 
+TEST_CASE("explorer: the Monte Carlo checkbox samples the distant light in light mode",
+          "[ui][mc][light]") {
+  Harness t;
+  t.app.params.rgb = false;
+  t.app.params.monte_carlo = true;
+  t.app.params.sphere_source = ui::ExplorerParams::distant_light;
+  auto wait_for_photons = [&] {
+    for (int i = 0; i < 600 && t.app.monte_carlo_photons() == 0; ++i) {
+      t.frames(1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  };
+  t.frames(3);
+  wait_for_photons();
+  REQUIRE(t.app.monte_carlo_photons() > 0);
+  CHECK(t.app.monte_carlo_lit());  // tallied by the angle from the light
+  // Back to the pencil beam: the sampling starts over in rings of distance.
+  t.app.params.sphere_source = ui::ExplorerParams::pencil_beam;
+  t.frames(2);
+  wait_for_photons();
+  REQUIRE(t.app.monte_carlo_photons() > 0);
+  CHECK_FALSE(t.app.monte_carlo_lit());
+}
+
 TEST_CASE("explorer: the distant light computes once; moving the light or the camera does not",
           "[viewer][ui][light]") {
   Harness t;

@@ -118,7 +118,9 @@ void ExplorerApp::update_monte_carlo() {
     mc_message_.clear();
     return;
   }
-  if (!mc_on_ || mc_generation_ != shown_->generation) {
+  // Under the distant light the photons come from the light and are tallied by γ.
+  const bool lit = params.sphere_source == ui::ExplorerParams::distant_light && shown_->has_sphere;
+  if (!mc_on_ || mc_generation_ != shown_->generation || mc_lit_ != lit) {
     if (shown_->preview) return;  // sample the full result's parameters, not a drag's
     const ui::ExplorerParams& p = shown_->params;
     std::vector<McOptions> channels;
@@ -130,9 +132,16 @@ void ExplorerApp::update_monte_carlo() {
       o.sigma_a_per_mm = p.sigma_a_per_mm[c];
       o.eta = p.eta;
       o.radius_mm = radius;
-      for (int i = 0; i <= 40; ++i) o.ring_edges_mm.push_back(d_max * i / 40.0);
+      if (lit) {  // rings of 4° every 5°, as in the figure `terminator`
+        o.light = McLight::directional;
+        for (int i = 0; i <= 36; ++i) o.ring_angles_deg.push_back(5.0 * i);
+        o.ring_width_deg = 4;
+      } else {
+        for (int i = 0; i <= 40; ++i) o.ring_edges_mm.push_back(d_max * i / 40.0);
+      }
       channels.push_back(o);
     }
+    mc_lit_ = lit;
     mc_message_.clear();
     try {
       for (const McOptions& o : channels) validate(o);
@@ -152,6 +161,10 @@ void ExplorerApp::update_monte_carlo() {
   mc_photons_ = snap->photons;
   mc_series_.clear();
   const bool rgb = snap->channels.size() == 3;
+  if (mc_lit_) {
+    adopt_lit_monte_carlo(*snap);
+    return;
+  }
   // MC measures T0 α' R per unit incident power: divided by T0 α' it is the plotted R.
   std::vector<std::vector<double>> r_d(snap->channels.size());
   for (std::size_t c = 0; c < snap->channels.size(); ++c) {
@@ -199,6 +212,41 @@ void ExplorerApp::update_monte_carlo() {
   }
   mc_table_.peak_luminance = shown_->table.peak_luminance;  // the exact sphere's scale
   mc_sphere_ready_ = true;
+  mc_uploaded_ = false;
+}
+
+// The distant light's photons: points on the terminator plot (already B/E0), and the third
+// sphere lit by the same light from a table over the rings' angles.
+void ExplorerApp::adopt_lit_monte_carlo(const McSnapshot& snap) {
+  const bool rgb = snap.channels.size() == 3;
+  const std::vector<double>& angles = snap.results[0].ring_angle_deg;
+  mc_lit_table_ = LitTable{};
+  mc_lit_table_.angle_deg = angles;
+  mc_lit_table_.exact_rgb.assign(3 * angles.size(), 0.0f);
+  for (std::size_t c = 0; c < snap.channels.size(); ++c) {
+    const McResult& m = snap.results[c];
+    ui::PlotSeries series;
+    series.label = std::string("Monte Carlo ") + (rgb ? (c == 0 ? "r" : c == 1 ? "g" : "b") : "");
+    series.colour = shown_->terminator.empty() ? 0xffffffff : shown_->terminator[3 * c].colour;
+    series.line = false;
+    series.marker = ui::PlotMarker::circle;
+    for (std::size_t i = 0; i < m.exitance.size(); ++i) {
+      const double v = m.exitance[i].value;
+      series.x.push_back(m.ring_angle_deg[i]);
+      series.y.push_back(v > 0 ? v : NAN);
+      series.y_error.push_back(m.exitance[i].standard_error);
+      for (int k = 0; k < 3; ++k)
+        if (rgb ? k == int(c) : true) mc_lit_table_.exact_rgb[3 * i + k] = float(std::max(v, 0.0));
+    }
+    mc_series_.push_back(std::move(series));
+  }
+  mc_lit_table_.dipole_rgb = mc_lit_table_.exact_rgb;
+  mc_lit_table_.peak_luminance = shown_->lit_table.peak_luminance;  // the exact sphere's scale
+  char text[160];
+  std::snprintf(text, sizeof text, "Monte Carlo (distant light): %.3g photons per channel, %.3g photons/s",
+                double(snap.photons), snap.photons_per_second);
+  mc_message_ = text;
+  mc_sphere_ready_ = shown_->has_lit;
   mc_uploaded_ = false;
 }
 
@@ -378,7 +426,7 @@ void ExplorerApp::plot_panel() {
   std::vector<ui::PlotSeries> curves;
   if (shown_) {
     curves = shown_->reflectance;
-    curves.insert(curves.end(), mc_series_.begin(), mc_series_.end());
+    if (!mc_lit_) curves.insert(curves.end(), mc_series_.begin(), mc_series_.end());
   }
   if (reflectance_view_.log_x != params.log_distance)  // a zoom may not survive the change
     reflectance_view_.auto_fit = ratio_view_.auto_fit = true;
@@ -401,7 +449,12 @@ void ExplorerApp::plot_panel() {
                                                         : "distant light: computing...");
     if (terminator_view_.log_y != params.log_terminator) terminator_view_.auto_fit = true;
     terminator_view_.log_y = params.log_terminator;
-    ui::draw_plot("terminator", ready ? shown_->terminator : none, terminator_view_, plot_w,
+    std::vector<ui::PlotSeries> terminator_curves;
+    if (ready) {
+      terminator_curves = shown_->terminator;
+      if (mc_lit_) terminator_curves.insert(terminator_curves.end(), mc_series_.begin(), mc_series_.end());
+    }
+    ui::draw_plot("terminator", terminator_curves, terminator_view_, plot_w,
                   plot_h * 0.62f - toggle_h, "angle to the light gamma (deg)",
                   "B / E0 (exitance per irradiance)");
     ui::draw_plot("terminator ratio", ready ? shown_->terminator_ratio : none,
@@ -474,15 +527,23 @@ void ExplorerApp::render(int fb_width, int fb_height) {
     if (mc_sphere_ready_) {  // 0.42 of the side bottom right: no overlap with the 0.72
       const int side = std::min(panel[2], panel[3]), small = int(0.42 * side);
       if (!mc_uploaded_) {
-        mc_sphere_.upload(mc_table_);
+        if (mc_lit_)
+          mc_sphere_.upload(mc_lit_table_);
+        else
+          mc_sphere_.upload(mc_table_);
         mc_uploaded_ = true;
       }
+      if (mc_lit_) {  // the whole sphere is tabled: the same camera and light as the main view
+        mc_sphere_.draw_lit(panel[0] + side - small, panel[1] + panel[3] - side, small, small,
+                            params.exposure, camera_, light_direction());
+      } else {
       // Its table covers the hemisphere seen along the beam: the zoom, not the orbit.
       gl::SphereCamera along_beam;
       along_beam.zoom = camera_.zoom;
       along_beam.centre = camera_.centre;
       mc_sphere_.draw(panel[0] + side - small, panel[1] + panel[3] - side, small, small,
                       params.exposure, along_beam);
+      }
     }
   }
   imgui_.render(ImGui::GetDrawData(), fb_width, fb_height);

@@ -63,11 +63,14 @@ class ExplorerApp {
   SpeedProbe& speed_probe() { return speed_; }
   // Photons per channel behind the Monte Carlo points shown (0: none).
   std::uint64_t monte_carlo_photons() const { return mc_series_.empty() ? 0 : mc_photons_; }
+  // Whether the shown Monte Carlo points are the distant light's (on the terminator plot).
+  bool monte_carlo_lit() const { return mc_lit_ && !mc_series_.empty(); }
 
  private:
   void request(bool preview);
   void adopt(ComputeResult result);
-  void update_monte_carlo();  // (re)start or stop sampling; fold the latest photons in
+  void update_monte_carlo();
+  void adopt_lit_monte_carlo(const McSnapshot& snapshot);  // (re)start or stop sampling; fold the latest photons in
   void sphere_panel();        // the sphere window: framing buttons, camera and light input
   void plot_panel();          // the plot window: profiles, and the terminator plots
   bool lit_shown() const {    // the distant light is selected and computed
@@ -86,10 +89,12 @@ class ExplorerApp {
   bool mc_on_ = false;
   std::uint64_t mc_generation_ = 0, mc_photons_ = 0;
   std::string mc_message_;
-  std::vector<ui::PlotSeries> mc_series_;
+  std::vector<ui::PlotSeries> mc_series_;  // on the profile plot, or the terminator plot (lit)
+  bool mc_lit_ = false;                     // sampling under the distant light
   gl::SphereRenderer mc_sphere_;
   bool mc_sphere_ready_ = false, mc_uploaded_ = false;
   SphereTable mc_table_;
+  LitTable mc_lit_table_;
   std::optional<ComputeResult> shown_;  // the last good result
   ui::ExplorerStatus status_;
   ui::PlotView reflectance_view_, ratio_view_, terminator_view_, terminator_ratio_view_;
