@@ -6,25 +6,13 @@
 
 #include "sphere_profile.h"
 #include "sphere_series.h"
+#include "closed_forms.h"
 #include "tolerances.h"
 
 using namespace sss;
 
 namespace {
 
-// Closed-form flux through r = R0 per unit source (§4.1), in long double:
-// F = R0² sinh(kr')/(kr') [−d/dr(e^{−kr}/r) + e^{−kR}/sinh(kR) d/dr(sinh(kr)/r)] at R0.
-long double closed_form_flux(const Medium& medium, double radius) {
-  const MediumQuantities q = derive(medium);
-  const long double k = q.sigma_tr_per_mm, r0 = radius, rs = radius - q.z0_mm,
-                    rb = radius + q.zb_mm;
-  if (k == 0) return 1;
-  const long double outgoing = (k + 1 / r0) * std::exp(-k * r0) / r0;
-  const long double standing =
-      (k * std::cosh(k * r0) - std::sinh(k * r0) / r0) / r0;
-  return r0 * r0 * std::sinh(k * rs) / (k * rs) *
-         (outgoing + std::exp(-k * rb) / std::sinh(k * rb) * standing);
-}
 
 // 2π R0 ∫_0^{πR0} R(s) sin(s/R0) ds by 20-point Gauss–Legendre on panels growing by
 // `grading` from z0/100, so the peak at the entry point is resolved.
@@ -79,7 +67,7 @@ TEST_CASE("flux through the sphere equals the closed form (§4.1)", "[core][sphe
                         {{1.0, 0.01, 1.0}, 10.0},  {{0.99, 0.01, 1.3}, 1.01},
                         {{0.74, 0.032, 1.3}, 3.0}};
   for (const Case& c : cases) {
-    const double expected = static_cast<double>(closed_form_flux(c.medium, c.radius));
+    const double expected = static_cast<double>(test::closed_form_flux(c.medium, c.radius));
     const double computed = flux_by_quadrature(c.medium, c.radius, 1.25);
     const double finer = flux_by_quadrature(c.medium, c.radius, 1.12);
     INFO(to_string(c.medium) << ", R0 = " << c.radius << ": flux " << computed

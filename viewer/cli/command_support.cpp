@@ -82,6 +82,15 @@ void write_medium_lines(const ResolvedMedium& r, const MediumQuantities& q, std:
       << ", A=" << format_number(q.mismatch) << ", zb=" << format_number(q.zb_mm) << " mm\n";
 }
 
+int write_output(const std::string& command, const std::string& text, std::ostream& out,
+                 std::ostream& err) {
+  out << text;
+  out.flush();
+  if (out) return 0;
+  err << "sss-explorer " << command << ": cannot write the output\n";
+  return 1;
+}
+
 std::string csv_number(double v) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.17g", v);

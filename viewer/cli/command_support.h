@@ -33,6 +33,11 @@ ResolvedBackend resolve_backend(const Arguments& a);
 // The '# medium:' and '# derived:' metadata lines of the CSV commands.
 void write_medium_lines(const ResolvedMedium& r, const MediumQuantities& q, std::ostream& out);
 
+// Writes a command's whole output at once (built in a buffer, so that nothing reaches
+// stdout unless everything succeeded); 0, or 1 with a message when it cannot be written.
+int write_output(const std::string& command, const std::string& text, std::ostream& out,
+                 std::ostream& err);
+
 // A CSV number: the shortest text that reads back as the same double.
 std::string csv_number(double v);
 

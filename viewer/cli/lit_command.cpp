@@ -144,15 +144,9 @@ int run_lit(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     const LitProfile p =
         lit_profiles({r.medium.medium}, r.medium.radius_mm, r.angles, r.options, summer.get())
             .front();
-    std::ostringstream buffer;  // nothing reaches stdout unless everything succeeded
+    std::ostringstream buffer;
     write_lit(args, r, p, buffer);
-    out << buffer.str();
-    out.flush();
-    if (!out) {
-      err << "sss-explorer lit: cannot write the output\n";
-      return 1;
-    }
-    return 0;
+    return write_output("lit", buffer.str(), out, err);
   });
 }
 

@@ -163,15 +163,9 @@ int run_profile(const std::vector<std::string>& args, std::ostream& out, std::os
           << " terms (tail bound " << format_number(p.truncation_bound) << " mm^-2)\n";
       return 1;
     }
-    std::ostringstream buffer;  // nothing reaches stdout unless everything succeeded
+    std::ostringstream buffer;
     write_profile(args, r, p, buffer);
-    out << buffer.str();
-    out.flush();
-    if (!out) {
-      err << "sss-explorer profile: cannot write the output\n";
-      return 1;
-    }
-    return 0;
+    return write_output("profile", buffer.str(), out, err);
   });
 }
 

@@ -13,6 +13,7 @@
 #include "parameter_error.h"
 #include "sphere_profile.h"
 #include "lit_reference.h"
+#include "closed_forms.h"
 #include "tolerances.h"
 
 using namespace sss;
@@ -70,17 +71,6 @@ double exitance_over_sphere(const Medium& m, double radius, double width_deg,
   return total;
 }
 
-// Closed-form flux through r = R0 per unit source (PHYSICS.md §4.1).
-long double closed_form_flux(const Medium& medium, double radius) {
-  const MediumQuantities q = derive(medium);
-  const long double k = q.sigma_tr_per_mm, r0 = radius, rs = radius - q.z0_mm,
-                    rb = radius + q.zb_mm;
-  if (k == 0) return 1;
-  const long double outgoing = (k + 1 / r0) * std::exp(-k * r0) / r0;
-  const long double standing = (k * std::cosh(k * r0) - std::sinh(k * r0) / r0) / r0;
-  return r0 * r0 * std::sinh(k * rs) / (k * rs) *
-         (outgoing + std::exp(-k * rb) / std::sinh(k * rb) * standing);
-}
 
 }  // namespace
 
@@ -210,7 +200,7 @@ TEST_CASE("Lit sphere energy: what enters leaves at sigma_a = 0, alpha' F of it 
       // 2π R0² ∫ B sin γ dγ = α' F (2π R0² ∫₀¹ μ Ft dμ)/(2π): per R0², ∫ B sin γ dγ =
       // α' F ∫₀¹ μ Ft dμ.
       const double expected =
-          q.albedo * double(closed_form_flux(m, radius) * entering_power(m.eta)) / (2 * M_PI);
+          q.albedo * double(test::closed_form_flux(m, radius) * entering_power(m.eta)) / (2 * M_PI);
       INFO("R0 " << radius << " sigma_a " << sigma_a);
       // The γ quadrature is good to ~1e-11 (doubling its panels changes the 11th digit);
       // lit's values to its 1e-9 tolerance.
