@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "dipole.h"
 #include "geometry.h"
@@ -123,21 +124,26 @@ double moment_rounding(std::size_t m, std::size_t nodes) {
   return 2 * (std::sqrt(static_cast<double>(m)) + 32 + std::sqrt(static_cast<double>(nodes)));
 }
 
-// The moments depend on η alone: kept for the last few η, extended when more are needed.
+// The moments depend on η alone: kept for the last few η. They are computed for a number
+// of orders rounded up on a fixed ladder (steps of a quarter, at most 25 % more orders and
+// 56 % more work), and the same request always gets the same set:
+// a result does not depend on what was computed before it (a larger set, on other nodes,
+// differs in the last bits).
 std::shared_ptr<const std::vector<double>> moments(double eta, std::size_t terms) {
+  std::size_t size = 64;
+  while (size < terms) size += std::max<std::size_t>(64, size / 4);
   static std::mutex mutex;
-  static std::map<double, std::shared_ptr<const std::vector<double>>> cache;
+  static std::map<std::pair<double, std::size_t>, std::shared_ptr<const std::vector<double>>> cache;
+  const auto key = std::make_pair(eta, size);
   {
     std::lock_guard<std::mutex> lock(mutex);
-    auto it = cache.find(eta);
-    if (it != cache.end() && it->second->size() >= terms) return it->second;
+    auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
   }
-  // Computed with some headroom, so that a slightly larger sphere reuses them.
-  auto e = std::make_shared<const std::vector<double>>(
-      compute_moments(eta, std::max<std::size_t>(64, terms + terms / 4)));
+  auto e = std::make_shared<const std::vector<double>>(compute_moments(eta, size));
   std::lock_guard<std::mutex> lock(mutex);
-  if (cache.size() >= 8) cache.clear();
-  cache[eta] = e;
+  if (cache.size() >= 16) cache.clear();
+  cache[key] = e;
   return e;
 }
 
