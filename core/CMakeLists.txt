@@ -17,6 +17,8 @@ add_library(sss_core STATIC
   monte_carlo.cpp
   numerics/quadrature.cpp
   lighting/distant_light.cpp
+  lighting/penner.cpp
+  lighting/preintegrated_lut.cpp
 )
 target_include_directories(sss_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sss_core PUBLIC Boost::boost)  # header-only: the Kelvin reference

@@ -13,6 +13,8 @@ packages=(
   pocl-opencl-icd clinfo                 # PoCL: OpenCL on the CPU, so the kernels run anywhere
   libosmesa6-dev libgl-dev               # OSMesa (headless OpenGL 3.3 core) and GL headers
   libstb-dev                             # PNG writing and reading
+  libtinyexr-dev                         # OpenEXR writing (the lut command's float tables)
+  libpng-dev                             # 16-bit PNG writing and reading (lut tables, tests)
   libglfw3-dev libimgui-dev              # the window and its UI (Dear ImGui 1.86)
   fonts-dejavu-core                      # DejaVu Sans for the figures
 )

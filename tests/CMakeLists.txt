@@ -16,7 +16,9 @@ add_executable(sss-tests
   core/test_curvature_study.cpp
   core/test_monte_carlo.cpp
   core/lighting/test_distant_light.cpp
+  core/lighting/test_penner_lut.cpp
   viewer/test_profile_command.cpp
+  viewer/test_lut_command.cpp
   viewer/test_render.cpp
   viewer/test_explorer_ui.cpp
   viewer/test_bench_command.cpp

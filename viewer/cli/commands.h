@@ -20,6 +20,7 @@ int run_bench(const std::vector<std::string>& args, std::ostream& out, std::ostr
 int run_figure(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_lit(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int run_lut(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_devices(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 extern const char* const kProfileHelp;
@@ -32,5 +33,6 @@ extern const char* const kBenchHelp;
 extern const char* const kFigureHelp;
 extern const char* const kMcHelp;
 extern const char* const kLitHelp;
+extern const char* const kLutHelp;
 
 }  // namespace sss::cli

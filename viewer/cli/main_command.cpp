@@ -16,6 +16,8 @@ SYNOPSIS
     sss-explorer profile [options]     exact sphere solution beside the dipole, as CSV
     sss-explorer lit [options]         the sphere under a distant light: exitance
                                        against the angle from the light, as CSV
+    sss-explorer lut [options]         Penner's pre-integrated skin table (N.L against
+                                       curvature, per channel) as EXR, PNG or CSV
     sss-explorer                       the explorer window; with no display, a headless
                                        screenshot of it (the path is printed)
     sss-explorer render [options]      the split shaded sphere to a PNG, headless (OSMesa)
@@ -87,7 +89,8 @@ const std::vector<Command>& commands() {
       {"render", run_render, &kRenderHelp},    {"screenshot", run_screenshot, &kScreenshotHelp},
       {"export", run_export, &kExportHelp},    {"sweep", run_sweep, &kSweepHelp},
       {"bench", run_bench, &kBenchHelp},       {"figure", run_figure, &kFigureHelp},
-      {"mc", run_mc, &kMcHelp},                {"devices", run_devices, nullptr},
+      {"mc", run_mc, &kMcHelp},                {"lut", run_lut, &kLutHelp},
+      {"devices", run_devices, nullptr},
   };
   return table;
 }
