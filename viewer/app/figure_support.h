@@ -21,5 +21,6 @@ extern const char* const kChannelNames[3];   // "red", "green", "blue"
 // The figures in files of their own (viewer/app/figures/).
 Figure terminator_figure(const FigureRequest& request);
 Figure lit_spheres_figure(const FigureRequest& request);
+Figure preintegrated_lut_figure(const FigureRequest& request);
 
 }  // namespace sss

@@ -544,7 +544,7 @@ const std::vector<std::string>& figure_names() {
   static const std::vector<std::string> names = {"paper-profiles", "paper-spheres",
                                                  "curvature-map",  "radius-threshold",
                                                  "mc-validation",  "terminator",
-                                                 "lit-spheres"};
+                                                 "lit-spheres",    "preintegrated-lut"};
   return names;
 }
 
@@ -558,6 +558,7 @@ Figure make_figure(const FigureRequest& r) {
   if (r.name == "mc-validation") return mc_validation(r);
   if (r.name == "terminator") return terminator_figure(r);
   if (r.name == "lit-spheres") return lit_spheres_figure(r);
+  if (r.name == "preintegrated-lut") return preintegrated_lut_figure(r);
   throw std::invalid_argument("unknown figure '" + r.name + "'");
 }
 

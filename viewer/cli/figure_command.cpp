@@ -57,6 +57,9 @@ FIGURES
     lit-spheres       Skin1, Marble and Potato spheres of radius 1 cm under a distant
                       light at 0, 60 and 90 degrees from the view, left half exact, right
                       half dipole; options: --radius R (default 10 mm) --exposure EV
+    preintegrated-lut Penner's pre-integrated skin table for Skin1 from the exact kernel,
+                      the dipole on the sphere and Penner's ring integral, and each
+                      approximation's difference from the first (see also `lut`)
     all               every figure above, with its defaults and the options that apply
 
     Every figure writes DIR/NAME.png, DIR/NAME.csv (its data; '#' lines give the
@@ -77,6 +80,7 @@ const std::map<std::string, std::set<std::string>> kFigureOptions = {
     {"mc-validation", {"photons", "seed"}},
     {"terminator", {"sigma-s", "sigma-a", "eta", "photons", "seed"}},
     {"lit-spheres", {"radius", "exposure"}},
+    {"preintegrated-lut", {}},
 };
 
 const std::map<std::string, std::string> kWhatItShows = {
@@ -103,6 +107,10 @@ const std::map<std::string, std::string> kWhatItShows = {
     {"lit-spheres",
      "Skin1, marble and potato spheres of radius 1 cm under a distant light at 0°, 60° and "
      "90° from the view, the left half exact, the right half dipole."},
+    {"preintegrated-lut",
+     "Penner's pre-integrated skin table for Skin1 (N·L against curvature) made from the exact "
+     "sphere kernel, from the dipole on the sphere and by Penner's ring integral, and how far "
+     "the last two are from the first."},
 };
 
 std::string figure_list() {
