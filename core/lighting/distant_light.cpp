@@ -108,11 +108,15 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void accumulate_mom
   }
 }
 
-std::vector<double> compute_moments(double eta, std::size_t terms) {
+// Checked between chunks: a metre-sized sphere needs 10^5 orders on 10^5 nodes (seconds).
+std::vector<double> compute_moments(double eta, std::size_t terms,
+                                    const std::atomic<bool>* cancel) {
   const MomentNodes nodes = moment_nodes(eta, terms);
   std::vector<double> e(terms, 0.0);
-  for (std::size_t j0 = 0; j0 < nodes.t.size(); j0 += kMomentChunk)
+  for (std::size_t j0 = 0; j0 < nodes.t.size(); j0 += kMomentChunk) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
     accumulate_moments(nodes.t.data() + j0, nodes.weight.data() + j0, terms, e.data());
+  }
   return e;
 }
 
@@ -129,7 +133,8 @@ double moment_rounding(std::size_t m, std::size_t nodes) {
 // 56 % more work), and the same request always gets the same set:
 // a result does not depend on what was computed before it (a larger set, on other nodes,
 // differs in the last bits).
-std::shared_ptr<const std::vector<double>> moments(double eta, std::size_t terms) {
+std::shared_ptr<const std::vector<double>> moments(double eta, std::size_t terms,
+                                                   const std::atomic<bool>* cancel = nullptr) {
   std::size_t size = 64;
   while (size < terms) size += std::max<std::size_t>(64, size / 4);
   static std::mutex mutex;
@@ -140,7 +145,7 @@ std::shared_ptr<const std::vector<double>> moments(double eta, std::size_t terms
     auto it = cache.find(key);
     if (it != cache.end()) return it->second;
   }
-  auto e = std::make_shared<const std::vector<double>>(compute_moments(eta, size));
+  auto e = std::make_shared<const std::vector<double>>(compute_moments(eta, size, cancel));
   std::lock_guard<std::mutex> lock(mutex);
   if (cache.size() >= 16) cache.clear();
   cache[key] = e;
@@ -372,7 +377,7 @@ CorrectionSeries correction_series(const MediumQuantities& q, double eta, double
   CorrectionSeries out;
   out.d.tail_bound = 4 * M_PI * ft1 * tail_from[terms];
   out.d.converged = c.converged;
-  const auto e = moments(eta, terms);
+  const auto e = moments(eta, terms, cancel);
   const std::size_t nodes = kMomentNodesPerPanel * moment_panels(e->size());
   out.d.c.resize(terms);
   for (std::size_t m = 0; m < terms; ++m) {
