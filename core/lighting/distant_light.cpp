@@ -50,14 +50,45 @@ constexpr std::size_t kMomentNodesPerPanel = 32;
 constexpr double kMomentPhasePerPanel = 24;
 constexpr std::size_t kMomentChunk = 64;  // nodes whose recurrences run side by side
 
-struct MomentNodes {
-  std::vector<double> t, weight;  // weight includes 2π h(t) sin θ dθ
-};
-
 std::size_t moment_panels(std::size_t terms) {
   const double panels = std::ceil(0.5 * M_PI * (terms + 0.5) / kMomentPhasePerPanel);
   return std::max<std::size_t>(4, static_cast<std::size_t>(panels));
 }
+
+// h, h' and h'' at once (forward-mode derivatives to second order): the second derivative
+// of the entering power density, exactly, for the integration by parts below.
+struct Jet {
+  double v, d, dd;
+};
+Jet operator+(Jet a, Jet b) { return {a.v + b.v, a.d + b.d, a.dd + b.dd}; }
+Jet operator*(Jet a, Jet b) { return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2 * a.d * b.d + a.v * b.dd}; }
+Jet operator*(double k, Jet a) { return {k * a.v, k * a.d, k * a.dd}; }
+Jet reciprocal(Jet a) {
+  const double r = 1 / a.v;
+  return {r, -a.d * r * r, (2 * a.d * a.d * r - a.dd) * r * r};
+}
+Jet square_root(Jet a) {
+  const double s = std::sqrt(a.v);
+  return {s, a.d / (2 * s), a.dd / (2 * s) - a.d * a.d / (4 * s * a.v)};
+}
+
+// h(μ) = μ Ft(η, μ) = 2η μ² cos θt (1/(μ + η cos θt)² + 1/(η μ + cos θt)²), η > 1.
+Jet entering_power_jet(double eta, double mu) {
+  const Jet m{mu, 1, 0};
+  const Jet c = square_root((1 / (eta * eta)) * (Jet{eta * eta - 1, 0, 0} + m * m));
+  const Jet s = m + eta * c, p = eta * m + c;
+  const Jet rs = reciprocal(s), rp = reciprocal(p);
+  return (2 * eta) * (m * m * c * (rs * rs + rp * rp));
+}
+
+double second_derivative(double eta, double mu) {
+  return eta == 1.0 ? 0.0 : entering_power_jet(eta, mu).dd;
+}
+
+// Nodes in θ, t = cos θ, with the weights of ∫₀¹ · dt for h (times 2π) and for h''.
+struct MomentNodes {
+  std::vector<double> t, weight, weight_h2;
+};
 
 MomentNodes moment_nodes(double eta, std::size_t terms) {
   const QuadratureRule& rule = gauss_legendre(kMomentNodesPerPanel);
@@ -68,16 +99,32 @@ MomentNodes moment_nodes(double eta, std::size_t terms) {
     const double mid = (p + 0.5) * width;
     for (std::size_t i = 0; i < rule.node.size(); ++i) {
       const double theta = mid + 0.5 * width * rule.node[i];
-      const double t = std::cos(theta);
+      const double t = std::cos(theta), dt = 0.5 * width * rule.weight[i] * std::sin(theta);
       nodes.t.push_back(t);
-      nodes.weight.push_back(2 * M_PI * 0.5 * width * rule.weight[i] * std::sin(theta) *
-                             entering_power_density(eta, t));
+      nodes.weight.push_back(2 * M_PI * dt * entering_power_density(eta, t));
+      nodes.weight_h2.push_back(dt * second_derivative(eta, t));
     }
   }
   const std::size_t padded = (nodes.t.size() + kMomentChunk - 1) / kMomentChunk * kMomentChunk;
   nodes.t.resize(padded, 0.0);
   nodes.weight.resize(padded, 0.0);
+  nodes.weight_h2.resize(padded, 0.0);
   return nodes;
+}
+
+// ∫₀¹ |h''| dt, on a fixed rule (2048 nodes), with 10 % added for its own error: the
+// moments' decay bound below uses it.
+double second_derivative_variation(double eta) {
+  if (eta == 1.0) return 0.0;
+  const QuadratureRule& rule = gauss_legendre(kMomentNodesPerPanel);
+  constexpr int kPanels = 64;
+  double v = 0;
+  for (int p = 0; p < kPanels; ++p)
+    for (std::size_t i = 0; i < rule.node.size(); ++i) {
+      const double mid = (p + 0.5) / kPanels, half = 0.5 / kPanels;
+      v += half * rule.weight[i] * std::fabs(second_derivative(eta, mid + half * rule.node[i]));
+    }
+  return 1.1 * v;
 }
 
 // e[m] += Σ_j w_j P_m(t_j) over one chunk of nodes, for m < terms.
@@ -108,24 +155,47 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void accumulate_mom
   }
 }
 
-// Checked between chunks: a metre-sized sphere needs 10^5 orders on 10^5 nodes (seconds).
+// e_m by integrating by parts twice, which leaves moments F_n = ∫₀¹ h'' P_n dt that do not
+// cancel down to e_m's size (e_m falls like m^-3.5, to 1e-14 by m ~ 10³, below the
+// rounding of a direct quadrature of h P_m). With (2n+1) P_n = P'_{n+1} − P'_{n−1}, h(0) = 0
+// and P_{n±1}(1) = 1:
+//   ∫₀¹ h P_m = −(G_{m+1} − G_{m−1})/(2m+1),   G_n = ∫₀¹ h' P_n
+//             = −[h'(0)(P_{n+1}(0) − P_{n−1}(0)) + F_{n+1} − F_{n−1}]/(2n+1),
+// h'(0) = Ft(η, 0) = 0 for η > 1, and h = μ, h' = 1, h'' = 0 at η = 1 (a closed form then).
+// e_0 and e_1 directly. Checked between chunks: a metre-sized sphere needs 10^5 orders on
+// 10^5 nodes (seconds).
 std::vector<double> compute_moments(double eta, std::size_t terms,
                                     const std::atomic<bool>* cancel) {
   const MomentNodes nodes = moment_nodes(eta, terms);
-  std::vector<double> e(terms, 0.0);
+  std::vector<double> f(terms + 2, 0.0);
   for (std::size_t j0 = 0; j0 < nodes.t.size(); j0 += kMomentChunk) {
     if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
-    accumulate_moments(nodes.t.data() + j0, nodes.weight.data() + j0, terms, e.data());
+    accumulate_moments(nodes.t.data() + j0, nodes.weight_h2.data() + j0, f.size(), f.data());
   }
+  std::vector<double> p0(terms + 3, 0.0);  // P_n(0): P_{n+1}(0) = −n/(n+1) P_{n−1}(0)
+  p0[0] = 1;
+  for (std::size_t n = 1; n + 1 < p0.size(); ++n) p0[n + 1] = -double(n) / double(n + 1) * p0[n - 1];
+  const double slope_at_0 = eta == 1.0 ? 1.0 : 0.0;
+  std::vector<double> g(terms + 1, 0.0);
+  for (std::size_t n = 1; n <= terms; ++n)
+    g[n] = -(slope_at_0 * (p0[n + 1] - p0[n - 1]) + f[n + 1] - f[n - 1]) / (2.0 * n + 1);
+  std::vector<double> e(terms, 0.0);
+  for (std::size_t j = 0; j < nodes.t.size(); ++j) {
+    e[0] += nodes.weight[j];
+    if (terms > 1) e[1] += nodes.weight[j] * nodes.t[j];
+  }
+  for (std::size_t m = 2; m < terms; ++m) e[m] = -2 * M_PI * (g[m + 1] - g[m - 1]) / (2.0 * m + 1);
   return e;
 }
 
-// Rounding of e_m, in units of ε·2π Ft(η, 1): a random-walk model of the sums over the
-// nodes and of the recurrence's errors in P_m(t_j), 2(√m + 32 + √nodes). Measured against
-// the same sums in long double: at most 21 at m ≤ 1 and below 1 from m = 10 on, for
-// 5·10^4 nodes (the model: ≥ 510); the closed form at η = 1 holds it in the tests.
-double moment_rounding(std::size_t m, std::size_t nodes) {
-  return 2 * (std::sqrt(static_cast<double>(m)) + 32 + std::sqrt(static_cast<double>(nodes)));
+// Rounding of e_m. The quadrature sums (of h P_m for m < 2, of h'' P_n for the rest) are
+// modelled as random walks, 2(√m + 32 + √nodes) roundings of the sum of |addends|
+// (measured against long double: at most 21 for m ≤ 1 and below 1 from m = 10 on, for
+// 5·10^4 nodes); the integration by parts divides F's by (2m+1)(2m±1) and adds four of them.
+double moment_rounding(std::size_t m, std::size_t nodes, double eta, double variation) {
+  const double walk = 2 * (std::sqrt(static_cast<double>(m)) + 32 + std::sqrt(static_cast<double>(nodes)));
+  if (m < 2) return kEps * walk * 2 * M_PI * normal_transmittance(eta);
+  return kEps * walk * 2 * M_PI * 4 * variation / ((2.0 * m + 1) * (2.0 * m - 1));
 }
 
 // The moments depend on η alone: kept for the last few η. They are computed for a number
@@ -352,9 +422,8 @@ double half_space_total(const MediumQuantities& q) {
 }
 
 // The correction series' Funk–Hecke coefficients d_m = c_m e_m, truncated where the
-// remaining tail, bounded with |e_m| ≤ 4π Ft(η,1)/(2m + 1), is below tol_abs (in B/E0).
-// (Integrating by parts, ∫₀¹ h P_m = −∫₀¹ h' (P_{m+1} − P_{m−1}) dt/(2m + 1), with h(0) = 0,
-// |P| ≤ 1 and h increasing.)
+// remaining tail, bounded with the moments' decay (compute_moments' integration by parts,
+// |P| ≤ 1, h increasing so ∫|h'| = Ft(η, 1)), is below tol_abs (in B/E0).
 struct CorrectionSeries {
   SeriesCoefficients d;  // d_m in .c; .tail_bound bounds the neglected part
   double moment_error = 0;  // bound on Σ c_m |δe_m|, the moments' rounding
@@ -368,14 +437,23 @@ CorrectionSeries correction_series(const MediumQuantities& q, double eta, double
   // Without the 1/(2m+1) of the moments' bound first, then trimmed with it.
   const SeriesCoefficients c = sphere_series_coefficients(
       q, g, tol_abs / (scale * 4 * M_PI * ft1), std::size_t{1} << 26, cancel);
+  // |e_m| ≤ 4π Ft(η,1)/(2m+1) (one integration by parts), and from the second one
+  // |e_m| ≤ 2π (4|h'(0)| + 4 ∫|h''|)/((2m+1)(2m−1)): the smaller of the two.
+  const double variation = second_derivative_variation(eta);
+  const double slope_at_0 = eta == 1.0 ? 1.0 : 0.0;
+  auto moment_bound = [&](std::size_t m) {
+    const double first = 4 * M_PI * ft1 / (2.0 * m + 1);
+    if (m < 1) return first;
+    return std::min(first, 2 * M_PI * 4 * (slope_at_0 + variation) / ((2.0 * m + 1) * (2.0 * m - 1)));
+  };
   const std::size_t computed = c.c.size();
   std::vector<double> tail_from(computed + 1);
-  tail_from[computed] = c.tail_bound / (2.0 * computed + 1);
-  for (std::size_t m = computed; m-- > 0;) tail_from[m] = tail_from[m + 1] + c.c[m] / (2.0 * m + 1);
+  tail_from[computed] = c.tail_bound * moment_bound(computed);
+  for (std::size_t m = computed; m-- > 0;) tail_from[m] = tail_from[m + 1] + c.c[m] * moment_bound(m);
   std::size_t terms = 1;
-  while (terms < computed && scale * 4 * M_PI * ft1 * tail_from[terms] > tol_abs) ++terms;
+  while (terms < computed && scale * tail_from[terms] > tol_abs) ++terms;
   CorrectionSeries out;
-  out.d.tail_bound = 4 * M_PI * ft1 * tail_from[terms];
+  out.d.tail_bound = tail_from[terms];
   out.d.converged = c.converged;
   const auto e = moments(eta, terms, cancel);
   const std::size_t nodes = kMomentNodesPerPanel * moment_panels(e->size());
@@ -383,7 +461,7 @@ CorrectionSeries correction_series(const MediumQuantities& q, double eta, double
   for (std::size_t m = 0; m < terms; ++m) {
     out.d.c[m] = c.c[m] * (*e)[m];
     out.d.sum += out.d.c[m];
-    out.moment_error += kEps * moment_rounding(m, nodes) * 2 * M_PI * ft1 * c.c[m];
+    out.moment_error += moment_rounding(m, nodes, eta, variation) * c.c[m];
   }
   return out;
 }
