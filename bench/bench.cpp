@@ -413,8 +413,11 @@ std::string mc_table(int runs) {
   struct Case {
     const char* name;
     double sigma_s, sigma_a, eta, radius;
+    sss::McLight light = sss::McLight::pencil;
   };
   const Case cases[] = {{"sigma_s'=1, sigma_a=0.01, eta=1.3, R0 = 10 mm", 1, 0.01, 1.3, 10},
+                        {"the same, under a distant light (rings of gamma)", 1, 0.01, 1.3, 10,
+                         sss::McLight::directional},
                         {"the same, half-space", 1, 0.01, 1.3, INFINITY},
                         {"Skin1 blue (sigma_s'=1.01, sigma_a=0.48), R0 = 10 mm", 1.01, 0.48, 1.3, 10},
                         {"sigma_s'=10, sigma_a=0.001, R0 = 10 mm (albedo 0.9999)", 10, 0.001, 1.3, 10}};
@@ -433,7 +436,11 @@ std::string mc_table(int runs) {
     o.eta = c.eta;
     o.radius_mm = c.radius;
     o.photons = 200000;
-    o.ring_edges_mm = {0, 1, 2, 5, 10, 20};
+    o.light = c.light;
+    if (c.light == sss::McLight::directional)
+      o.ring_angles_deg = {0, 30, 60, 90, 120, 150, 180};
+    else
+      o.ring_edges_mm = {0, 1, 2, 5, 10, 20};
     const double t_cpu = median_seconds(n, [&] { sss::mc_run_cpu(o); });
     double t_cl = NAN;
     if (device) {
