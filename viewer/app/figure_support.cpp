@@ -1,5 +1,6 @@
 #include "app/figure_support.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -26,6 +27,11 @@ std::string medium_json(const Medium& m) {
 std::string medium_text(const Medium& m) {
   return "σs' = " + format_number(m.sigma_s_per_mm) + ", σa = " +
          format_number(m.sigma_a_per_mm) + " mm⁻¹, η = " + format_number(m.eta);
+}
+
+float srgb_encode(double linear) {
+  linear = std::max(0.0, linear);
+  return float(linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055);
 }
 
 std::vector<double> linspace(double a, double b, int n) {

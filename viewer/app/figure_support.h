@@ -17,6 +17,8 @@ std::string medium_text(const Medium& m);     // "σs' = 1, σa = 0.01 mm⁻¹, 
 std::vector<double> linspace(double a, double b, int n);
 std::vector<double> logspace(double a, double b, int n);
 extern const char* const kChannelNames[3];   // "red", "green", "blue"
+// The sRGB transfer function of a linear value in [0, 1] (negative values as 0).
+float srgb_encode(double linear);
 
 // The figures in files of their own (viewer/app/figures/).
 Figure terminator_figure(const FigureRequest& request);

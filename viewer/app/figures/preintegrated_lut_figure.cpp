@@ -20,11 +20,6 @@ namespace {
 
 constexpr std::size_t kWidth = 64, kHeight = 32;  // N·L × curvature cells
 
-float srgb(double linear) {
-  linear = std::max(0.0, linear);
-  return float(linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055);
-}
-
 // The table as an image the way a shader reads it, scaled by `scale` (the exact table's
 // largest value), u = N·L to the right, curvature upwards.
 void draw_table(const PreintegratedLut& t, double scale, float width, float height) {
@@ -34,8 +29,8 @@ void draw_table(const PreintegratedLut& t, double scale, float width, float heig
   for (std::size_t row = 0; row < t.spec.height; ++row)
     for (std::size_t column = 0; column < t.spec.width; ++column) {
       const float x = origin.x + column * cw, y = origin.y + height - (row + 1) * ch;
-      const ImVec4 c(srgb(t.at(row, column, 0) / scale), srgb(t.at(row, column, 1) / scale),
-                     srgb(t.at(row, column, 2) / scale), 1);
+      const ImVec4 c(srgb_encode(t.at(row, column, 0) / scale), srgb_encode(t.at(row, column, 1) / scale),
+                     srgb_encode(t.at(row, column, 2) / scale), 1);
       draw->AddRectFilled(ImVec2(x, y), ImVec2(x + cw + 0.5f, y + ch + 0.5f),
                           ImGui::ColorConvertFloat4ToU32(c));
     }

@@ -47,17 +47,12 @@ std::vector<double> curve_angles(const std::vector<Medium>& media, double radius
   return lit_table_angles_deg(media, radius, 181);
 }
 
-// sRGB encoding of a linear value in [0, 1].
-float srgb(double linear) {
-  return float(linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055);
-}
-
 // A swatch's colour: the linear RGB exitance scaled to its brightest channel (the hue, not
 // the brightness, which falls by decades across the terminator).
 ImU32 hue_swatch(double r, double g, double b) {
   const double top = std::max({r, g, b});
   if (!(top > 0)) return IM_COL32(0, 0, 0, 255);
-  return ImGui::ColorConvertFloat4ToU32(ImVec4(srgb(r / top), srgb(g / top), srgb(b / top), 1));
+  return ImGui::ColorConvertFloat4ToU32(ImVec4(srgb_encode(r / top), srgb_encode(g / top), srgb_encode(b / top), 1));
 }
 
 struct Panel {
