@@ -1,5 +1,7 @@
 #include "lit_reference.h"
 
+#include "csv_rows.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -13,32 +15,6 @@ namespace {
 double number(const std::string& cell) {
   if (cell.empty() || cell == "nan") return NAN;
   return std::strtod(cell.c_str(), nullptr);
-}
-
-// The data rows of a CSV whose header must start with `header`, split at commas.
-std::vector<std::vector<std::string>> rows(const std::string& path, const std::string& header,
-                                           std::size_t columns) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open reference table " + path);
-  std::vector<std::vector<std::string>> out;
-  bool header_seen = false;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    if (!header_seen) {
-      if (line.rfind(header, 0) != 0)
-        throw std::runtime_error("unexpected header in " + path + ": " + line);
-      header_seen = true;
-      continue;
-    }
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    while (f.size() < columns && !line.empty() && line.back() == ',') f.push_back("");
-    if (f.size() < columns) throw std::runtime_error("short row in " + path + ": " + line);
-    out.push_back(f);
-  }
-  if (!header_seen) throw std::runtime_error("no header in " + path);
-  return out;
 }
 
 // The case a row belongs to, appended on first sight.
@@ -67,7 +43,7 @@ std::string default_lit_mc_reference_path() {
 std::vector<LitReferenceCase> load_lit_reference(const std::string& path) {
   std::vector<LitReferenceCase> cases;
   std::map<std::string, std::size_t> index;
-  for (const auto& f : rows(path,
+  for (const auto& f : csv_rows(path,
                             "case,sigma_s,sigma_a,eta,radius_mm,angle_deg,exact,dipole,"
                             "chord_dipole,local,est_rel_err",
                             11)) {
@@ -90,7 +66,7 @@ std::vector<LitReferenceCase> load_lit_reference(const std::string& path) {
 std::vector<LitMonteCarloCase> load_lit_mc_reference(const std::string& path) {
   std::vector<LitMonteCarloCase> cases;
   std::map<std::string, std::size_t> index;
-  for (const auto& f : rows(path, "case,angle_deg,ring_lo_deg,ring_hi_deg,mc,mc_stderr", 6)) {
+  for (const auto& f : csv_rows(path, "case,angle_deg,ring_lo_deg,ring_hi_deg,mc,mc_stderr", 6)) {
     bool created = false;
     LitMonteCarloCase& c = case_named(cases, index, f[0], &created);
     c.angle_deg.push_back(number(f[1]));

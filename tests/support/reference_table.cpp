@@ -1,5 +1,6 @@
 #include "reference_table.h"
 
+#include "csv_rows.h"
 #include "tolerances.h"
 
 #include <algorithm>
@@ -23,25 +24,12 @@ std::string default_reference_path() {
 }
 
 std::vector<ReferenceCase> load_reference(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open reference table " + path);
   std::vector<ReferenceCase> cases;
   std::map<std::string, std::size_t> index;
-  std::string line;
-  bool header_seen = false;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (!header_seen) {
-      if (line.rfind("case,sigma_s,sigma_a,eta,radius_mm,distance_mm,exact,dipole_sphere,"
-                     "dipole_planar,terms", 0) != 0)
-        throw std::runtime_error("unexpected header in " + path + ": " + line);
-      header_seen = true;
-      continue;
-    }
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    if (f.size() < 10) throw std::runtime_error("short row in " + path + ": " + line);
+  for (const auto& f : csv_rows(path,
+                                "case,sigma_s,sigma_a,eta,radius_mm,distance_mm,exact,"
+                                "dipole_sphere,dipole_planar,terms",
+                                10)) {
     auto [it, inserted] = index.emplace(f[0], cases.size());
     if (inserted) {
       ReferenceCase c;
