@@ -19,6 +19,10 @@ add_library(sss_core STATIC
   lighting/distant_light.cpp
   lighting/penner.cpp
   lighting/preintegrated_lut.cpp
+  lighting/lit_beam.cpp
+  sphere/sphere_model.cpp
+  sphere/model_series.cpp
+  sphere/planar_models.cpp
 )
 target_include_directories(sss_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sss_core PUBLIC Boost::boost)  # header-only: the Kelvin reference
@@ -26,3 +30,4 @@ target_link_libraries(sss_core PUBLIC Boost::boost)  # header-only: the Kelvin r
 set_source_files_properties(legendre_sum.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 # The moments' recurrence sums across nodes: let the compiler vectorise that reduction.
 set_source_files_properties(lighting/distant_light.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")
+set_source_files_properties(sphere/model_series.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd")

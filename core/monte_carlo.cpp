@@ -193,7 +193,7 @@ McResult mc_estimate(const McOptions& o, const McTally& t) {
   return r;
 }
 
-DiffusionRings diffusion_rings(const McOptions& o) {
+DiffusionRings diffusion_rings(const McOptions& o, const SphereModel& model) {
   // 8-point Gauss–Legendre nodes and weights on [−1, 1].
   static const double kNode[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
                                   0.9602898564975363};
@@ -205,6 +205,8 @@ DiffusionRings diffusion_rings(const McOptions& o) {
   DiffusionRings d;
   d.exact.assign(count, NAN);
   d.dipole.assign(count, NAN);
+  d.model.assign(count, NAN);
+  d.which = model;
   validate(m);
   if (!std::isinf(o.radius_mm) && o.radius_mm < min_radius_mm(m) * (1 - 4 * 2.220446049250313e-16)) {
     d.note = "no sphere solution: R0 < 1.01 z0 = " + format_number(min_radius_mm(m)) + " mm";
@@ -223,30 +225,44 @@ DiffusionRings diffusion_rings(const McOptions& o) {
     }
   }
   // The models at the nodes, and the factor that makes them what the Monte Carlo measures.
-  std::vector<double> exact, dipole;
+  std::vector<double> exact, dipole, chosen;
   double scale = 1;
   if (o.light == McLight::pencil) {
     Profile p = sphere_profile(m, o.radius_mm, s);
     scale = entry_transmittance(o.eta) * p.quantities.albedo;
     exact = std::move(p.exact);
     dipole = std::move(p.dipole);
+    if (model != SphereModel{}) {
+      ProfileOptions po;
+      po.model = model;
+      po.dipoles = false;
+      chosen = sphere_profile(m, o.radius_mm, s, po).exact;
+    }
   } else {  // B/E0 at γ = s/R0, already per unit irradiance (PHYSICS.md §7)
     std::vector<double> angles_deg;
     for (const double t : s) angles_deg.push_back(t / o.radius_mm * (180 / M_PI));
     LitProfile p = lit_profile(m, o.radius_mm, angles_deg);
     exact = std::move(p.exact);
     dipole = std::move(p.dipole);
+    if (model != SphereModel{}) {
+      LitOptions lo;
+      lo.model = model;
+      chosen = lit_profile(m, o.radius_mm, angles_deg, lo).exact;
+    }
   }
+  if (chosen.empty()) chosen = exact;
   for (std::size_t i = 0; i < count; ++i) {
-    double e = 0, dp = 0, area = 0;
+    double e = 0, dp = 0, ch = 0, area = 0;
     for (int k = 0; k < 8; ++k) {
       const std::size_t j = 8 * i + k;
       e += element[j] * exact[j];
       dp += element[j] * dipole[j];
+      ch += element[j] * chosen[j];
       area += element[j];
     }
     d.exact[i] = scale * e / area;
     d.dipole[i] = scale * dp / area;
+    d.model[i] = scale * ch / area;
   }
   return d;
 }

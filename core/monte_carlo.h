@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mc_transport.h"
+#include "sphere/sphere_model.h"
 #include "medium.h"
 
 namespace sss {
@@ -100,11 +101,14 @@ McResult mc_estimate(const McOptions& options, const McTally& tally);
 // transmittance, α' = σs'/σt'); on the half-space exact = dipole = the planar dipole.
 // Directional: B/E0 of core/lighting/distant_light.h. exact and dipole are NaN for every
 // ring when R0 < 1.01 z0 (no sphere solution; `note` says so).
+// `model` is the exact sphere solution of the chosen source and boundary (equal to `exact`
+// for the paper's, the default); its label is `model_label(which)`.
 struct DiffusionRings {
-  std::vector<double> exact, dipole;
+  std::vector<double> exact, dipole, model;
+  SphereModel which;
   std::string note;
 };
-DiffusionRings diffusion_rings(const McOptions& options);
+DiffusionRings diffusion_rings(const McOptions& options, const SphereModel& model = {});
 
 // Progress callback: photons done so far; may be called from worker threads, serialised.
 using McProgress = std::function<void(std::uint64_t done, std::uint64_t total)>;

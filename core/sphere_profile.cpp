@@ -9,6 +9,9 @@
 #include "series_summer.h"
 #include "parameter_error.h"
 #include "sphere_series.h"
+#include "numerics/parallel_for.h"
+#include "sphere/model_series.h"
+#include "sphere/planar_models.h"
 
 namespace sss {
 namespace {
@@ -20,6 +23,8 @@ constexpr double kEps = DBL_EPSILON;
 // The series' share comes from the summer (legendre_sum.h's model on the CPU); the
 // coefficients carry long-double accuracy, so their one rounding to double is inside it.
 constexpr double kFreeTermRoundings = 16;
+// Relative target of the beams' depth integrals and of the flat limits' quadratures.
+constexpr double kQuadratureTolerance = 1e-12;
 
 void fill_dipoles(const MediumQuantities& q, double radius_mm, Profile& p) {
   const std::size_t n = p.distance_mm.size();
@@ -38,14 +43,29 @@ void fill_dipoles(const MediumQuantities& q, double radius_mm, Profile& p) {
   }
 }
 
-void fill_half_space(Profile& p) {
-  // The planar dipole is the exact solution of the flat problem (PHYSICS.md §2).
-  p.exact = p.planar_dipole;
-  p.exact_error.resize(p.exact.size());
-  for (std::size_t i = 0; i < p.exact.size(); ++i)
-    p.exact_error[i] = kFreeTermRoundings * kEps * p.exact[i];
-  p.peak = planar_dipole(p.quantities, 0.0);
-  p.summed_on = "closed form (half-space)";
+void fill_half_space(const SphereModel& model, Profile& p) {
+  if (model == SphereModel{}) {
+    // The planar dipole is the exact solution of the flat problem (PHYSICS.md §2).
+    p.exact = p.planar_dipole;
+    p.exact_error.resize(p.exact.size());
+    for (std::size_t i = 0; i < p.exact.size(); ++i)
+      p.exact_error[i] = kFreeTermRoundings * kEps * p.exact[i];
+    p.peak = planar_dipole(p.quantities, 0.0);
+    p.summed_on = "closed form (half-space)";
+    return;
+  }
+  // The other models' flat limits are one-dimensional integrals (sphere/planar_models.h).
+  const std::size_t n = p.distance_mm.size();
+  p.exact.resize(n);
+  p.exact_error.resize(n);
+  parallel_for(n, [&](std::size_t i) {
+    const FreeTermValue v = planar_model(p.quantities, model, p.distance_mm[i], kQuadratureTolerance);
+    p.exact[i] = v.value;
+    p.exact_error[i] = v.error;
+  });
+  p.peak = model.source == SourceModel::beam ? INFINITY
+                                             : planar_model(p.quantities, model, 0.0, kQuadratureTolerance).value;
+  p.summed_on = "adaptive quadrature (half-space)";
 }
 
 // The surface points of the distances, split by side: θ ≤ π/2 sums in u = 1 − cos θ,
@@ -79,13 +99,21 @@ void fill_spheres(const ProfileOptions& options, SeriesSummer& summer,
   std::vector<SeriesCoefficients> series;
   std::vector<SphereGeometry> geometry;
   std::vector<double> free_at_entry;
+  const bool robin = options.model.boundary == BoundaryModel::robin;
+  // The paper's free term and coefficients, or the robin boundary's (sphere/model_series.h).
+  auto free_term = [&](std::size_t ch, const SurfacePoint& sp) {
+    const MediumQuantities& q = profiles[ch].quantities;
+    return robin ? point_free_term(q, radius, radius - q.z0_mm, BoundaryModel::robin, sp)
+                 : free_space_term(q, geometry[ch], sp);
+  };
   for (Profile& p : profiles) {
     geometry.push_back(sphere_geometry(p.quantities, radius));
-    free_at_entry.push_back(
-        free_space_term(p.quantities, geometry.back(), surface_point(0.0, radius)));
-    series.push_back(sphere_series_coefficients(p.quantities, geometry.back(),
-                                                options.tolerance * free_at_entry.back(),
-                                                options.max_terms, options.cancel));
+    free_at_entry.push_back(free_term(geometry.size() - 1, surface_point(0.0, radius)));
+    const double tol = options.tolerance * free_at_entry.back();
+    series.push_back(robin ? robin_point_coefficients(p.quantities, radius, tol,
+                                                      options.max_terms, options.cancel)
+                           : sphere_series_coefficients(p.quantities, geometry.back(), tol,
+                                                        options.max_terms, options.cancel));
   }
   SeriesSumRequest request;
   for (std::size_t ch = 0; ch < series.size(); ++ch) {
@@ -109,7 +137,7 @@ void fill_spheres(const ProfileOptions& options, SeriesSummer& summer,
     p.exact.resize(n);
     p.exact_error.resize(n);
     auto finish = [&](std::size_t i, double series_value) {
-      const double free = free_space_term(p.quantities, geometry[ch], split.points[i]);
+      const double free = free_term(ch, split.points[i]);
       p.exact[i] = kInv4Pi * (free + series_value);
       p.exact_error[i] = kInv4Pi * (c.tail_bound + sums.rounding_bound[ch] +
                                     kFreeTermRoundings * kEps * free);
@@ -118,6 +146,64 @@ void fill_spheres(const ProfileOptions& options, SeriesSummer& summer,
       finish(split.near_index[j], sums.near[ch][j]);
     for (std::size_t j = 0; j < split.far_index.size(); ++j)
       finish(split.far_index[j], sums.far[ch][j]);
+  }
+}
+
+// The beam of sources: per-sample depth integrals of the free term, the series of
+// depth-integrated coefficients (sphere/model_series.h), summed once for all samples.
+void fill_beams(const ProfileOptions& options, SeriesSummer& summer,
+                std::vector<Profile>& profiles) {
+  const double radius = profiles[0].radius_mm;
+  const BoundaryModel boundary = options.model.boundary;
+  const double tolerance = std::max(options.tolerance, kBeamToleranceFloor);
+  double theta_min = M_PI;
+  for (double s : profiles[0].distance_mm) theta_min = std::min(theta_min, s / radius);
+  std::vector<BeamSeries> series;
+  std::vector<double> scale;
+  for (Profile& p : profiles) {
+    // The scale of the truncation target: the free term one transport length from entry.
+    const SurfacePoint ref = surface_point(std::min(p.quantities.z0_mm, 0.5 * M_PI * radius), radius);
+    scale.push_back(beam_free_term(p.quantities, radius, boundary, ref, kQuadratureTolerance).value);
+    series.push_back(beam_series(p.quantities, radius, boundary, tolerance * scale.back(),
+                                 theta_min, options.max_terms, options.cancel));
+  }
+  SeriesSumRequest request;
+  for (std::size_t ch = 0; ch < series.size(); ++ch) {
+    request.channels.push_back(&series[ch].c);
+    request.scale.push_back(scale[ch]);
+  }
+  const SampleSplit split = split_samples(profiles[0].distance_mm, radius, request);
+  if (options.cancel && options.cancel->load()) throw Cancelled();
+  const SeriesSumResult sums = summer.sum(request);
+  const std::size_t n = profiles[0].distance_mm.size();
+  std::vector<std::vector<FreeTermValue>> free(profiles.size(), std::vector<FreeTermValue>(n));
+  parallel_for(n, [&](std::size_t i) {
+    for (std::size_t ch = 0; ch < profiles.size(); ++ch)
+      free[ch][i] = beam_free_term(profiles[ch].quantities, radius, boundary, split.points[i],
+                                   kQuadratureTolerance);
+  }, options.cancel);
+  for (std::size_t ch = 0; ch < profiles.size(); ++ch) {
+    Profile& p = profiles[ch];
+    const BeamSeries& b = series[ch];
+    p.terms = b.c.c.size();
+    p.converged = b.c.converged;
+    p.truncation_bound = kInv4Pi * b.tail_at(surface_point(theta_min * radius, radius));
+    p.summed_on = summer.describe();
+    p.exact.resize(n);
+    p.exact_error.resize(n);
+    auto finish = [&](std::size_t i, double series_value) {
+      const SurfacePoint& sp = split.points[i];
+      const double closed = b.closed_form_at(sp);
+      p.exact[i] = kInv4Pi * (free[ch][i].value + closed + series_value);
+      p.exact_error[i] = kInv4Pi * (free[ch][i].error + b.tail_at(sp) + sums.rounding_bound[ch] +
+                                    kFreeTermRoundings * kEps * (free[ch][i].value + std::fabs(closed)));
+    };
+    for (std::size_t j = 0; j < split.near_index.size(); ++j)
+      finish(split.near_index[j], sums.near[ch][j]);
+    for (std::size_t j = 0; j < split.far_index.size(); ++j)
+      finish(split.far_index[j], sums.far[ch][j]);
+    p.peak = 0;  // the beam's profile diverges at s = 0: the largest value computed
+    for (double v : p.exact) p.peak = std::max(p.peak, v);
   }
 }
 
@@ -141,16 +227,30 @@ std::vector<Profile> sphere_profiles(const std::vector<Medium>& channels, double
   }
   validate_options(options);
   const double max_distance = max_distance_mm(radius_mm);
+  if (options.model.source == SourceModel::beam) {
+    // The beam's sources touch the surface at entry (and at the far pole): its profile
+    // diverges there, so s = 0 and s = πR0 are refused.
+    for (double s : distances_mm)
+      if (!(s > 0 && s < max_distance))
+        throw ParameterError("distance", s,
+                             "(0, " + format_number(max_distance) +
+                                 ") mm for the beam source, whose profile diverges where the beam "
+                                 "enters and leaves",
+                             "mm");
+  }
   for (double s : distances_mm) require_in_range("distance", s, 0.0, max_distance, "mm");
   for (Profile& p : profiles) {
     p.radius_mm = radius_mm;
     p.distance_mm = distances_mm;
     if (options.dipoles || std::isinf(radius_mm)) fill_dipoles(p.quantities, radius_mm, p);
-    if (std::isinf(radius_mm)) fill_half_space(p);
+    if (std::isinf(radius_mm)) fill_half_space(options.model, p);
   }
   if (profiles.empty() || std::isinf(radius_mm)) return profiles;
   CpuSeriesSummer cpu;
-  fill_spheres(options, summer ? *summer : cpu, profiles);
+  if (options.model.source == SourceModel::beam)
+    fill_beams(options, summer ? *summer : cpu, profiles);
+  else
+    fill_spheres(options, summer ? *summer : cpu, profiles);
   return profiles;
 }
 

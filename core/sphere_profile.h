@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "medium.h"
+#include "sphere/sphere_model.h"
 
 namespace sss {
 
@@ -22,7 +23,14 @@ struct ProfileOptions {
   // False: the exact solution only, the dipole vectors left empty (benchmarks that
   // compare series evaluations; on a sphere the dipoles are a third of a small profile).
   bool dipoles = true;
+  // The exact column's source and boundary (sphere/sphere_model.h); the default is the
+  // paper's. A beam's profile diverges at s = 0, which is refused.
+  SphereModel model;
 };
+
+// The beam's series are truncated at max(tolerance, kBeamToleranceFloor) of the free term
+// one transport length from entry: its robin series' tail falls only like M^{−2.5}.
+constexpr double kBeamToleranceFloor = 1e-10;
 
 struct Profile {
   MediumQuantities quantities;

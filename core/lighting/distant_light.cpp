@@ -12,10 +12,13 @@
 #include "dipole.h"
 #include "geometry.h"
 #include "legendre_sum.h"
+#include "numerics/parallel_for.h"
 #include "numerics/quadrature.h"
 #include "parameter_error.h"
 #include "series_summer.h"
 #include "sphere_series.h"
+#include "sphere/model_series.h"
+#include "lighting/lit_beam.h"
 
 namespace sss {
 namespace {
@@ -430,13 +433,17 @@ struct CorrectionSeries {
 };
 
 CorrectionSeries correction_series(const MediumQuantities& q, double eta, double radius,
-                                   double tol_abs, const std::atomic<bool>* cancel) {
+                                   BoundaryModel boundary, double tol_abs,
+                                   const std::atomic<bool>* cancel) {
   const double scale = q.albedo * radius * radius * kInv4Pi;  // B/E0 per unit of Σ d_m P_m
   const double ft1 = normal_transmittance(eta);
   const SphereGeometry g = sphere_geometry(q, radius);
   // Without the 1/(2m+1) of the moments' bound first, then trimmed with it.
-  const SeriesCoefficients c = sphere_series_coefficients(
-      q, g, tol_abs / (scale * 4 * M_PI * ft1), std::size_t{1} << 26, cancel);
+  const double c_tol = tol_abs / (scale * 4 * M_PI * ft1);
+  const SeriesCoefficients c =
+      boundary == BoundaryModel::robin
+          ? robin_point_coefficients(q, radius, c_tol, std::size_t{1} << 26, cancel)
+          : sphere_series_coefficients(q, g, c_tol, std::size_t{1} << 26, cancel);
   // |e_m| ≤ 4π Ft(η,1)/(2m+1) (one integration by parts), and from the second one
   // |e_m| ≤ 2π (4|h'(0)| + 4 ∫|h''|)/((2m+1)(2m−1)): the smaller of the two.
   const double variation = second_derivative_variation(eta);
@@ -449,7 +456,8 @@ CorrectionSeries correction_series(const MediumQuantities& q, double eta, double
   const std::size_t computed = c.c.size();
   std::vector<double> tail_from(computed + 1);
   tail_from[computed] = c.tail_bound * moment_bound(computed);
-  for (std::size_t m = computed; m-- > 0;) tail_from[m] = tail_from[m + 1] + c.c[m] * moment_bound(m);
+  for (std::size_t m = computed; m-- > 0;)
+    tail_from[m] = tail_from[m + 1] + std::fabs(c.c[m]) * moment_bound(m);
   std::size_t terms = 1;
   while (terms < computed && scale * tail_from[terms] > tol_abs) ++terms;
   CorrectionSeries out;
@@ -461,7 +469,7 @@ CorrectionSeries correction_series(const MediumQuantities& q, double eta, double
   for (std::size_t m = 0; m < terms; ++m) {
     out.d.c[m] = c.c[m] * (*e)[m];
     out.d.sum += out.d.c[m];
-    out.moment_error += moment_rounding(m, nodes, eta, variation) * c.c[m];
+    out.moment_error += moment_rounding(m, nodes, eta, variation) * std::fabs(c.c[m]);
   }
   return out;
 }
@@ -470,23 +478,27 @@ void require_not_cancelled(const std::atomic<bool>* cancel) {
   if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
 }
 
-// body(i) for i < n on every hardware thread; each i is written by one thread only.
-template <class Body>
-void parallel_for(std::size_t n, const Body& body, const std::atomic<bool>* cancel) {
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
-      if (cancel && cancel->load(std::memory_order_relaxed)) return;
-      body(i);
+// The flat surface under the other models: h(cos γ) α' T, T the total flux out per unit
+// strength (point/robin e^{−k z0}/(1 + k zb); the beams in lighting/lit_beam.h).
+void flat_model_exitance(const SphereModel& model, double eta, LitProfile& p) {
+  const MediumQuantities& q = p.quantities;
+  for (std::size_t i = 0; i < p.angle_deg.size(); ++i) {
+    if (model.source == SourceModel::beam) {
+      p.exact[i] = flat_beam_exitance(q, eta, model.boundary, p.angle_deg[i]);
+    } else {
+      const double mu = std::sin((90 - p.angle_deg[i]) * kDegree);
+      const double k = q.sigma_tr_per_mm;
+      p.exact[i] = entering_power_density(eta, mu) * q.albedo * std::exp(-k * q.z0_mm) /
+                   (1 + k * q.zb_mm);
     }
-  };
-  const unsigned threads = std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), n);
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  require_not_cancelled(cancel);
+  }
 }
+
+// The lit beam's series (lighting/lit_beam.h): its terms fall like m^{-3.5}, so it is cut
+// where the estimated tail is kBeamFloor of the flat surface's peak (unless `tolerance`
+// asks for less), after at most kMaxBeamTerms orders (the cost grows like M²).
+constexpr double kBeamFloor = 1e-5;
+constexpr std::size_t kMaxBeamTerms = 1024;
 
 }  // namespace
 
@@ -553,9 +565,12 @@ std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double
   if (std::isinf(radius_mm)) {  // the flat surface: no spread changes the exitance
     for (LitProfile& p : out) {
       p.exact = p.dipole = p.chord_dipole = p.local;
+      if (options.model != SphereModel{}) flat_model_exitance(options.model, eta, p);
       p.exact_error.resize(n);
-      for (std::size_t i = 0; i < n; ++i) p.exact_error[i] = 16 * kEps * p.local[i];
-      p.peak = normal_transmittance(eta) * p.quantities.albedo * half_space_total(p.quantities);
+      for (std::size_t i = 0; i < n; ++i) p.exact_error[i] = 16 * kEps * p.exact[i];
+      p.peak = *std::max_element(p.exact.begin(), p.exact.end());
+      if (n == 0 || options.model == SphereModel{})
+        p.peak = normal_transmittance(eta) * p.quantities.albedo * half_space_total(p.quantities);
     }
     return out;
   }
@@ -563,6 +578,7 @@ std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double
   // Absolute accuracy target per channel: tolerance × 1e-3 of the flat-surface peak, so
   // that values above 1e-3 of the maximum meet `tolerance` relatively.
   std::vector<double> tol_abs(out.size());
+  const bool beam = options.model.source == SourceModel::beam;
   std::vector<CorrectionSeries> corrections;
   std::vector<SphereGeometry> geometry;
   double width = INFINITY;
@@ -570,8 +586,20 @@ std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double
     const MediumQuantities& q = out[ch].quantities;
     tol_abs[ch] = options.tolerance * kSignificantFraction * normal_transmittance(eta) *
                   q.albedo * half_space_total(q);
-    corrections.push_back(
-        correction_series(q, eta, radius_mm, kTailShare * tol_abs[ch], options.cancel));
+    if (beam) {  // no free term: the whole series (lighting/lit_beam.h)
+      const double units = q.albedo * radius_mm * radius_mm * kInv4Pi;
+      CorrectionSeries cs;
+      // Its terms fall only like m^{-3.5}: the target is at least kBeamFloor of the peak.
+      const double beam_tol = std::max(tol_abs[ch], kBeamFloor * tol_abs[ch] /
+                                                        (options.tolerance * kSignificantFraction));
+      cs.d = lit_beam_series(q, eta, radius_mm, options.model.boundary,
+                             kTailShare * beam_tol / units, kMaxBeamTerms, options.cancel)
+                 .d;
+      corrections.push_back(std::move(cs));
+    } else {
+      corrections.push_back(correction_series(q, eta, radius_mm, options.model.boundary,
+                                              kTailShare * tol_abs[ch], options.cancel));
+    }
     geometry.push_back(sphere_geometry(q, radius_mm));
     width = std::min(width, q.z0_mm / radius_mm);
     require_not_cancelled(options.cancel);
@@ -629,14 +657,20 @@ std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double
       const MediumQuantities& q = p.quantities;
       const double scale = q.albedo * radius_mm * radius_mm;
       const QuadratureValue free = integrate_kernel(nodes, [&](const SurfacePoint& sp) {
-        return kInv4Pi * free_space_term(q, geometry[ch], sp);
+        return kInv4Pi * (options.model.boundary == BoundaryModel::robin
+                              ? point_free_term(q, radius_mm, radius_mm - q.z0_mm,
+                                                BoundaryModel::robin, sp)
+                              : free_space_term(q, geometry[ch], sp));
       });
       const QuadratureValue dip = integrate_kernel(
           nodes, [&](const SurfacePoint& sp) { return sphere_dipole(q, radius_mm, sp); });
       const QuadratureValue chord = integrate_kernel(
           nodes, [&](const SurfacePoint& sp) { return chord_dipole(q, radius_mm, sp); });
-      p.exact[i] += scale * free.value;
-      p.exact_error[i] += scale * free.error + 16 * kEps * std::fabs(p.exact[i]);
+      if (!beam) {
+        p.exact[i] += scale * free.value;
+        p.exact_error[i] += scale * free.error;
+      }
+      p.exact_error[i] += 16 * kEps * std::fabs(p.exact[i]);
       p.dipole[i] = scale * dip.value;
       p.chord_dipole[i] = scale * chord.value;
     }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "medium.h"
+#include "sphere/sphere_model.h"
 
 namespace sss {
 
@@ -32,6 +33,11 @@ struct LitOptions {
   double tolerance = 1e-7;
   // Checked between channels and stages: when set, the call throws Cancelled.
   const std::atomic<bool>* cancel = nullptr;
+  // The `exact` column's source and boundary (sphere/sphere_model.h), the paper's by default.
+  // The beam is summed as one series whose terms fall like m^{-3.5} (lighting/lit_beam.h):
+  // it is cut where its estimated tail is 1e-5 of the flat-surface peak, unless
+  // `tolerance` asks for less; exact_error carries that estimate.
+  SphereModel model;
 };
 
 struct LitProfile {

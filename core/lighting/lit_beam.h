@@ -1,0 +1,50 @@
+// The beam of sources under a distant light (issue #12): every entering ray is refracted
+// (Snell, sin θt = sin β/η at incidence β) and carries sources of density σt' e^{−σt' t}
+// (per unit strength α') along its chord of length 2R0 cos θt. A source at depth t of the ray
+// entering at β from the light axis sits at radius r_s, r_s² = R0² − 2R0 t cos θt + t², and
+// at the polar angle β_s = β + δ about the axis, tan δ = t sin θt/(R0 − t cos θt). Averaged
+// over the entry azimuth, its zonal kernel Σ f_m U_m(r_s) P_m(x·ω_s) gives, by the addition
+// theorem, P_m(cos γ) P_m(cos β_s), so
+//
+//   B(γ)/E0 = α' R0²/(4π) Σ_m f_m Q_m P_m(cos γ),
+//   Q_m = 2π ∫₀^{π/2} sin β h(cos β) ∫₀^{L(β)} σt' e^{−σt' t} U_m(r_s) P_m(cos β_s) dt dβ,
+//
+// h(μ) = μ Ft(η, μ), f_m the boundary's total factor (sphere/model_series.h). No free term
+// is needed: the light spreads the sources over the whole lit side, so the terms fall like
+// m^{−3.5} or faster. Q_m by composite Gauss–Legendre: in β on panels of at most 6 rad of
+// P_m's phase, in t on panels graded towards both ends of the chord on the scale R0/M.
+// The truncation error is estimated (not bounded) from the last orders' envelope.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <vector>
+
+#include "medium.h"
+#include "sphere/sphere_model.h"
+#include "sphere_series.h"
+
+namespace sss {
+
+struct LitBeamSeries {
+  SeriesCoefficients d;        // f_m Q_m, summed as Σ d_m P_m(cos γ)
+  double tail_estimate = 0;    // estimated Σ_{m ≥ M} |d_m|, units of d
+};
+
+// Orders until the estimated tail is below tol_abs (units of d), at most max_terms.
+LitBeamSeries lit_beam_series(const MediumQuantities& q, double eta, double radius_mm,
+                              BoundaryModel boundary, double tol_abs, std::size_t max_terms,
+                              const std::atomic<bool>* cancel = nullptr);
+
+// The source moments Q_m for m < count (for tests: Q_m of the point source is U_m e_m).
+std::vector<double> lit_beam_moments(const MediumQuantities& q, double eta, double radius_mm,
+                                     const std::vector<double>& s_surface, std::size_t count,
+                                     const std::atomic<bool>* cancel = nullptr);
+
+// The flat surface: B/E0 = h(cos γ) α' T(cos θt) with T the total flux out per unit
+// source strength of the refracted beam, in closed form:
+//   extrapolated ½ σt' (1 + e^{−2k zb})/(σt' + k cos θt),  robin σt'/((σt' + k cos θt)(1 + k zb)).
+double flat_beam_exitance(const MediumQuantities& q, double eta, BoundaryModel boundary,
+                          double gamma_deg);
+
+}  // namespace sss

@@ -1,0 +1,419 @@
+#include "sphere/model_series.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "bessel_blocks.h"
+#include "numerics/quadrature.h"
+#include "sphere_recurrences.h"
+
+namespace sss {
+namespace {
+
+using Real = CoefficientReal;
+
+constexpr std::size_t kBlock = 4096;
+constexpr std::size_t kTailCheckEvery = 8;
+constexpr Real kBoundMargin = 1 + 1e-12L;
+constexpr int kDepthNodesPerPanel = 16;
+// The beam's weight σt' e^{−σt' t} is below e^{−50} ≈ 2e-22 of its start beyond this many
+// mean free paths: the depth integrals stop there (or at the far pole, 2R0).
+constexpr double kDepthCutoff = 50;
+// A node adds nothing past the order where U_m ≤ (r/R0)^m < e^{−46} ≈ 1e-20 of its weight.
+constexpr double kNegligibleLog = 46;
+
+// B_m without cancellation: τ = t_ν − (2m+1) = x²/t_{ν−1} (τ_0 = x), σ = x² s_ν(x),
+//   B_m = (2m+1)[zb(1 + τ − σ) − 2R0] / [R0 zb (R0 + zb(m + σ)) (2m + 1 + τ + σ)].
+Real robin_series_factor(std::size_t m, Real tau, Real sigma, Real r0, Real zb) {
+  const Real two_nu = 2 * m + 1;
+  return two_nu * (zb * (1 + tau - sigma) - 2 * r0) /
+         (r0 * zb * (r0 + zb * (m + sigma)) * (two_nu + tau + sigma));
+}
+
+// |B_m| ≤ (2R0 + zb + zb x²/m)/(R0 zb (R0 + zb m)) for m ≥ 2: |τ| ≤ x²/(2m−1) (t_ν ≥ 2ν),
+// 0 ≤ σ ≤ x²/(2m+3) (s_ν ≤ 1/(2ν+2)), and 1/(2m−1) + 1/(2m+3) ≤ 1/m.
+Real robin_factor_bound(std::size_t m, Real x2, Real r0, Real zb) {
+  const Real mm = static_cast<Real>(std::max<std::size_t>(m, 2));
+  return (2 * r0 + zb + zb * x2 / mm) / (r0 * zb * (r0 + zb * mm));
+}
+
+// Signed height r' = R0 − t of a source at depth t on the axis, and the free terms'
+// geometry with the half-angle form on each side of the centre (PHYSICS.md §5, §8).
+struct FreeGeometry {
+  double d_sq, offset;  // |x − x'|², R0 − r' cos θ
+};
+FreeGeometry free_geometry(double r0, double depth, const SurfacePoint& p) {
+  if (depth <= r0) {
+    return {depth * depth + 4 * r0 * (r0 - depth) * p.sin2_half,
+            depth + 2 * (r0 - depth) * p.sin2_half};
+  }
+  const double v = 2 * r0 - depth;  // distance of the source's mirror from the far pole
+  return {v * v + 4 * r0 * (r0 - v) * p.cos2_half, v + 2 * (r0 - v) * p.cos2_half};
+}
+
+double free_kernel(const MediumQuantities& q, BoundaryModel boundary, const FreeGeometry& g) {
+  const double k = q.sigma_tr_per_mm, d = std::sqrt(g.d_sq);
+  if (boundary == BoundaryModel::robin) return 2 * std::exp(-k * d) / (q.zb_mm * d);
+  return (k + 1 / d) * g.offset * std::exp(-k * d) / g.d_sq;
+}
+
+// Panel edges on [0, end] graded geometrically from `first` towards 0 (and towards 2R0
+// when the interval reaches it), uniform of width `width` in between.
+std::vector<double> graded_edges(double end, double r0, double first_near, double first_far,
+                                 double width) {
+  std::vector<double> e{0.0, end};
+  for (double x = first_near; x < std::min(end, r0); x *= 2) e.push_back(x);
+  for (double x = width; x < end; x += width) e.push_back(x);
+  if (end >= 2 * r0) {
+    for (double x = first_far; x < r0; x *= 2) e.push_back(2 * r0 - x);
+  }
+  if (r0 < end) e.push_back(r0);
+  std::sort(e.begin(), e.end());
+  e.erase(std::unique(e.begin(), e.end(), [](double a, double b) { return b - a <= 1e-15 * b; }),
+          e.end());
+  return e;
+}
+
+double depth_end(const MediumQuantities& q, double r0) {
+  return std::min(2 * r0, kDepthCutoff / q.sigma_t_per_mm);
+}
+
+}  // namespace
+
+SurfaceFactors surface_factors(const MediumQuantities& q, double radius_mm,
+                               BoundaryModel boundary, std::size_t count) {
+  const Real k = q.sigma_tr_per_mm, r0 = radius_mm, zb = q.zb_mm, r_bnd = r0 + zb;
+  const Real x0 = k * r0, xr = k * r_bnd;
+  const Real x2[2] = {x0 * x0, xr * xr};
+  std::vector<Real> s0(count), sr(count);
+  Real* out[2] = {s0.data(), sr.data()};
+  backward_s_block(0, count, 2, x2, xr, out);
+  SurfaceFactors f;
+  f.series.resize(count);
+  f.total.resize(count);
+  f.s_surface.resize(count);
+  Real t0 = x0 + 1, tr = xr + 1, tau = x0;  // t_{1/2}, τ_0 = t_{1/2} − 1
+  Real rho = rho_half(k, r0, r_bnd, zb);     // ρ_ν(kR0, kR)
+  const Real ratio = 1 - zb / r_bnd;
+  for (std::size_t m = 0; m < count; ++m) {
+    const Real two_nu = 2 * m + 1, sigma = x2[0] * s0[m];
+    const Real ik_r = SSS_IK_PRODUCT(tr, sr[m], x2[1]);
+    const Real lambda = (m + sigma) / r0;
+    f.s_surface[m] = static_cast<double>(s0[m]);
+    if (boundary == BoundaryModel::extrapolated) {
+      const Real e = two_nu * lambda * ik_r * rho * rho / r0;
+      // The free flux's factor (2m+1)(1/R0² − λ IK(kR0)/R0) = (2m+1)(m+1+τ)/(R0²(2m+1+τ+σ)).
+      const Real free = two_nu * (m + 1 + tau) / (r0 * r0 * (two_nu + tau + sigma));
+      f.series[m] = static_cast<double>(e);
+      f.total[m] = static_cast<double>(free + e);
+    } else {
+      f.series[m] = static_cast<double>(robin_series_factor(m, tau, sigma, r0, zb));
+      f.total[m] = static_cast<double>(two_nu / (r0 * (r0 + zb * (m + sigma))));
+    }
+    rho *= SSS_RHO_STEP_FACTOR(ratio, s0[m], 1 / sr[m]);
+    tau = x2[0] / t0;  // τ_{m+1} = x²/t_ν
+    t0 = SSS_T_FORWARD(t0, Real(2 * m + 3), x2[0]);
+    tr = SSS_T_FORWARD(tr, Real(2 * m + 3), x2[1]);
+  }
+  return f;
+}
+
+SeriesCoefficients robin_point_coefficients(const MediumQuantities& q, double radius_mm,
+                                            double tolerance_abs, std::size_t max_terms,
+                                            const std::atomic<bool>* cancel) {
+  const Real k = q.sigma_tr_per_mm, r0 = radius_mm, z0 = q.z0_mm, zb = q.zb_mm;
+  const Real r_src = r0 - z0, x0 = k * r0;
+  const Real x2[2] = {(k * r_src) * (k * r_src), x0 * x0};
+  const Real ratio = 1 - z0 / r0;
+  Real u = std::sqrt(r0 / r_src) * rho_half(k, r_src, r0, z0);  // U_0
+  Real t0 = x0 + 1, tau = x0;
+  SeriesCoefficients out;
+  out.tail_bound = INFINITY;
+  Real sum = 0, order_weighted = 0;
+  std::vector<Real> s_src(kBlock), s_srf(kBlock);
+  Real* s_out[2] = {s_src.data(), s_srf.data()};
+  std::size_t block = 64;
+  for (std::size_t m0 = 0; m0 < max_terms && !out.converged;
+       m0 += block, block = std::min(kBlock, 2 * block)) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+    const std::size_t count = std::min(block, max_terms - m0);
+    backward_s_block(m0, count, 2, x2, x0, s_out);
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t m = m0 + i;
+      const Real sigma = x2[1] * s_srf[i];
+      const Real c_m = robin_series_factor(m, tau, sigma, r0, zb) * u;
+      out.c.push_back(static_cast<double>(c_m));
+      sum += c_m;
+      order_weighted += m * std::fabs(c_m);
+      const Real step = SSS_RHO_STEP_FACTOR(ratio, s_src[i], 1 / s_srf[i]);
+      u *= step;
+      tau = x2[1] / t0;
+      t0 = SSS_T_FORWARD(t0, Real(2 * m + 3), x2[1]);
+      if (m % kTailCheckEvery != kTailCheckEvery - 1) continue;
+      if (u == 0) {
+        out.tail_bound = 0;
+        out.converged = true;
+        break;
+      }
+      if (!(step < 1)) continue;
+      // Σ_{m'>m} |B_m'| U_m' ≤ b(m+1) U_{m+1}/(1 − Q), b decreasing in m.
+      const Real tail = kBoundMargin * robin_factor_bound(m + 1, x2[1], r0, zb) * u / (1 - step);
+      out.tail_bound = static_cast<double>(tail);
+      if (tail <= tolerance_abs) {
+        out.converged = true;
+        break;
+      }
+    }
+  }
+  out.sum = static_cast<double>(sum);
+  out.order_weighted_sum = static_cast<double>(order_weighted);
+  return out;
+}
+
+double point_free_term(const MediumQuantities& q, double radius_mm, double source_height_mm,
+                       BoundaryModel boundary, const SurfacePoint& p) {
+  return free_kernel(q, boundary, free_geometry(radius_mm, radius_mm - source_height_mm, p));
+}
+
+// Eight nodes side by side in GCC's vector type: their recurrences are independent, so the
+// divisions of the backward s recurrence pipeline instead of waiting on each other. One
+// clone per instruction set, picked at load time.
+typedef double Lanes __attribute__((vector_size(64)));
+
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void accumulate_source_moments(const MediumQuantities& q, double radius_mm,
+                               const std::vector<double>& s_surface, const SourceNodes& nodes,
+                               std::vector<double>& acc) {
+  constexpr std::size_t kLanes = 8;
+  const double r0 = radius_mm, k = q.sigma_tr_per_mm;
+  const std::size_t count = acc.size(), n = nodes.radius.size();
+  // Per-order constants: 1/s_ν(kR0), and the Legendre recurrence's (2m+1)/(m+1), m/(m+1).
+  std::vector<double> inv_surface(count), a(count), b(count);
+  for (std::size_t m = 0; m < count; ++m) {
+    inv_surface[m] = k > 0 ? 1 / s_surface[m] : 1.0;
+    a[m] = (2.0 * m + 1) / (m + 1.0);
+    b[m] = m / (m + 1.0);
+  }
+  // s_ν(k r_j) per order with the lanes side by side, and the per-lane sums over groups
+  // (reduced across lanes at the end); in double buffers aligned by hand for the vectors.
+  std::vector<double> s_buffer, sums_buffer((count + 1) * kLanes, 0.0);
+  auto aligned = [](std::vector<double>& v) {
+    return reinterpret_cast<Lanes*>((reinterpret_cast<std::uintptr_t>(v.data()) + 63) & ~std::uintptr_t{63});
+  };
+  Lanes* const lane_sums = aligned(sums_buffer);
+  Lanes* s = nullptr;
+  const Lanes zero = {0, 0, 0, 0, 0, 0, 0, 0}, one = zero + 1.0;
+  for (std::size_t g0 = 0; g0 < n; g0 += kLanes) {
+    const std::size_t lanes = std::min(kLanes, n - g0);
+    Lanes ratio, x2, u, w, x;
+    std::size_t orders = 1;
+    double x_max = 0;
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const std::size_t j = g0 + std::min(l, lanes - 1);
+      const double r = nodes.radius[j], depth = nodes.depth[j];
+      ratio[l] = r / r0;
+      x2[l] = (k * r) * (k * r);
+      x_max = std::max(x_max, k * r);
+      w[l] = l < lanes ? nodes.weight[j] : 0.0;
+      x[l] = nodes.cosine[j];
+      u[l] = std::sqrt(r0 / r) * static_cast<double>(rho_half(k, r, r0, depth));
+      // Past the order where U_m ≤ (r/R0)^m < e^{−kNegligibleLog} the node adds nothing.
+      const double decay = -std::log1p(-depth / r0);
+      orders = std::max<std::size_t>(
+          orders, decay > 0 ? static_cast<std::size_t>(std::min<double>(count, 2 + kNegligibleLog / decay))
+                            : count);
+    }
+    if (k > 0) {
+      s_buffer.resize((orders + 1) * kLanes);
+      s = aligned(s_buffer);
+      const std::size_t start = backward_start_order(orders, x_max);
+      Lanes sv = zero;
+      for (std::size_t l = 0; l < kLanes; ++l) sv[l] = SSS_S_START(start + 0.5, x2[l]);
+      for (std::size_t m = start; m > orders; --m) sv = SSS_S_BACKWARD(sv, 2.0 * m + 1, x2);
+      for (std::size_t m = orders; m > 0; --m) s[m - 1] = sv = SSS_S_BACKWARD(sv, 2.0 * m + 1, x2);
+    }
+    Lanes p = one, p_prev = zero;
+    for (std::size_t m = 0; m < orders; ++m) {
+      lane_sums[m] += w * u * p;
+      const Lanes next = a[m] * x * p - b[m] * p_prev;
+      p_prev = p;
+      p = next;
+      const Lanes un = k > 0 ? u * ratio * s[m] * inv_surface[m] : u * ratio;
+      u = un > 1e-250 ? un : zero;  // no subnormals in the deep lanes
+    }
+  }
+  for (std::size_t m = 0; m < count; ++m) {
+    double sum = 0;
+    for (std::size_t l = 0; l < kLanes; ++l) sum += lane_sums[m][l];
+    acc[m] += sum;
+  }
+}
+
+std::vector<double> beam_depth_moments(const MediumQuantities& q, double radius_mm,
+                                       const std::vector<double>& s_surface, std::size_t count,
+                                       const std::atomic<bool>* cancel) {
+  const double r0 = radius_mm, st = q.sigma_t_per_mm;
+  const double end = depth_end(q, r0);
+  const double first = r0 / (2.0 * std::max<std::size_t>(count, 1));
+  const std::vector<double> edges =
+      graded_edges(end, r0, first, first, std::min(2 / st, 0.5 * r0));
+  const QuadratureRule& gl = gauss_legendre(kDepthNodesPerPanel);
+  // Nodes on each side of the centre; P_m(±1) = (±1)^m gives the far side's sign.
+  SourceNodes nodes;
+  for (std::size_t e = 0; e + 1 < edges.size(); ++e) {
+    const double a = edges[e], b = edges[e + 1], mid = 0.5 * (a + b), half = 0.5 * (b - a);
+    for (int j = 0; j < kDepthNodesPerPanel; ++j) {
+      const double t = mid + half * gl.node[j];
+      const double w = half * gl.weight[j] * st * std::exp(-st * t);
+      if (t <= r0)
+        nodes.add(r0 - t, t, w, 1.0);
+      else
+        nodes.add(t - r0, 2 * r0 - t, w, -1.0);
+    }
+  }
+  if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+  std::vector<double> moments(count, 0.0);
+  accumulate_source_moments(q, r0, s_surface, nodes, moments);
+  return moments;
+}
+
+FreeTermValue beam_free_term(const MediumQuantities& q, double radius_mm,
+                             BoundaryModel boundary, const SurfacePoint& p, double rel_tol) {
+  const double r0 = radius_mm, st = q.sigma_t_per_mm;
+  const double end = depth_end(q, r0);
+  // The integrand peaks where the source passes the surface point: on the scale of the
+  // chord from the entry point near t = 0, of the chord from the far pole near t = 2R0.
+  const double near = 2 * r0 * std::sqrt(p.sin2_half), far = 2 * r0 * std::sqrt(p.cos2_half);
+  const std::vector<double> edges = graded_edges(end, r0, std::max(near / 16, 1e-12 * r0),
+                                                 std::max(far / 16, 1e-12 * r0),
+                                                 std::min(2 / st, 0.5 * r0));
+  auto integrand = [&](double t) {
+    return st * std::exp(-st * t) * free_kernel(q, boundary, free_geometry(r0, t, p));
+  };
+  const AdaptiveValue v = adaptive_kronrod(integrand, edges, rel_tol);
+  return {v.value, v.error};
+}
+
+double legendre_inverse_pair_sum(const SurfacePoint& p, bool far) {
+  return 1 - 2 * std::log1p(std::sqrt(far ? p.cos2_half : p.sin2_half));
+}
+
+double legendre_inverse_triple_sum(const SurfacePoint& p, bool far) {
+  // ½[Σ P_m/m − 2 Σ P_m/(m+1) + Σ P_m/(m+2)] with the generating function's integrals,
+  // the logarithms of σ = sin(θ/2) collected: σ² ln σ − (1 + σ²) ln(1 + σ) + ¼ + σ.
+  const double s2 = far ? p.cos2_half : p.sin2_half, s = std::sqrt(s2);
+  const double log_s = s2 > 0 ? 0.5 * std::log(s2) : 0.0;  // σ² ln σ → 0
+  return s2 * log_s - (1 + s2) * std::log1p(s) + 0.25 + s;
+}
+
+double BeamSeries::tail_at(const SurfacePoint& p) const {
+  const double m = static_cast<double>(c.c.size());
+  if (tail_power <= 0) return c.tail_bound;
+  // Σ_{m'>M} C/m'^p ≤ C M^{1−p}/(p−1); with Bernstein's factor Σ C √(2/(π sin θ)) m'^{−p−½}.
+  const double plain = tail_constant * std::pow(m, 1 - tail_power) / (tail_power - 1);
+  const double sin_theta = 2 * std::sqrt(p.sin2_half * p.cos2_half);
+  if (!(sin_theta > 0)) return plain;
+  const double bernstein = tail_constant * std::sqrt(2 / (M_PI * sin_theta)) *
+                           std::pow(m, 0.5 - tail_power) / (tail_power - 0.5);
+  return std::min(plain, bernstein);
+}
+
+double BeamSeries::closed_form_at(const SurfacePoint& p) const {
+  if (tail_power <= 0) return 0;
+  return alpha_near * legendre_inverse_pair_sum(p, false) +
+         alpha_far * legendre_inverse_pair_sum(p, true) +
+         beta_near * legendre_inverse_triple_sum(p, false) +
+         beta_far * legendre_inverse_triple_sum(p, true);
+}
+
+BeamSeries beam_series(const MediumQuantities& q, double radius_mm, BoundaryModel boundary,
+                       double tolerance_abs, double theta_min, std::size_t max_terms,
+                       const std::atomic<bool>* cancel) {
+  const double r0 = radius_mm, zb = q.zb_mm, st = q.sigma_t_per_mm;
+  BeamSeries out;
+  if (boundary == BoundaryModel::extrapolated) {
+    // E_m falls like (R0/R)^{2m} for every depth (|Ū_m| ≤ 1): the point source's bound
+    // of sphere_series.h with r' = R0 caps the tail; grow the order count until it holds.
+    std::size_t count = std::min<std::size_t>(max_terms, 64 + static_cast<std::size_t>(20 * r0 / zb));
+    for (;;) {
+      const SurfaceFactors f = surface_factors(q, r0, boundary, count);
+      // Tail of E: geometric with the last step ratio (E_m decreasing from its maximum on).
+      std::size_t m_cut = count;
+      double tail = INFINITY;
+      for (std::size_t m = 8; m + 1 < count; ++m) {
+        const double step = f.series[m + 1] / f.series[m];
+        if (!(step < 1)) continue;
+        const double bound = f.series[m + 1] / (1 - step) * 1.01;  // 1% margin on Q's drift
+        if (bound <= tolerance_abs) {
+          m_cut = m + 1;
+          tail = bound;
+          break;
+        }
+      }
+      if (std::isfinite(tail) || count >= max_terms) {
+        const std::vector<double> u = beam_depth_moments(q, r0, f.s_surface, m_cut, cancel);
+        out.c.c.resize(m_cut);
+        for (std::size_t m = 0; m < m_cut; ++m) {
+          out.c.c[m] = f.series[m] * u[m];
+          out.c.sum += out.c.c[m];
+          out.c.order_weighted_sum += m * std::fabs(out.c.c[m]);
+        }
+        out.c.tail_bound = std::isfinite(tail) ? tail : f.series.back() * count;
+        out.c.converged = std::isfinite(tail);
+        return out;
+      }
+      count = std::min(max_terms, 2 * count);
+    }
+  }
+  // Robin: closed-form asymptotics (α/m² exactly, β/m³ fitted at the last orders), series
+  // of the O(1/m⁴) rest.
+  out.alpha_near = st * (zb - 2 * r0) / (zb * zb);
+  out.alpha_far = depth_end(q, r0) >= 2 * r0 ? out.alpha_near * std::exp(-2 * st * r0) : 0.0;
+  out.tail_power = 4;
+  const double x0 = q.sigma_tr_per_mm * r0;
+  // Past the orders where the asymptotics set in (m ≫ R0/zb, kR0, σt' R0).
+  std::size_t count = std::min<std::size_t>(
+      max_terms, 256 + static_cast<std::size_t>(8 * (r0 / zb + x0 + st * r0)));
+  const SurfacePoint at_min = surface_point(theta_min * r0, r0);
+  for (int pass = 0;; ++pass) {
+    const SurfaceFactors f = surface_factors(q, r0, boundary, count);
+    const std::vector<double> u = beam_depth_moments(q, r0, f.s_surface, count, cancel);
+    std::vector<double>& c = out.c.c;
+    c.assign(count, 0.0);
+    for (std::size_t m = 0; m < count; ++m) {
+      c[m] = f.series[m] * u[m];
+      if (m == 0) continue;
+      const double md = static_cast<double>(m);
+      c[m] -= (out.alpha_near + ((m & 1) ? -out.alpha_far : out.alpha_far)) / (md * (md + 1));
+    }
+    // β_near ± β_far from the last even and odd orders: c_m m(m+1)(m+2) → β_near + (−1)^m β_far.
+    auto cubic = [&](std::size_t m) {
+      const double md = static_cast<double>(m);
+      return c[m] * md * (md + 1) * (md + 2);
+    };
+    const std::size_t last = count - 1, even = last - (last & 1), odd = last - 1 + (last & 1);
+    out.beta_near = 0.5 * (cubic(even) + cubic(odd));
+    out.beta_far = 0.5 * (cubic(even) - cubic(odd));
+    out.c.sum = out.c.order_weighted_sum = 0;
+    double envelope = 0;
+    for (std::size_t m = 1; m < count; ++m) {
+      const double md = static_cast<double>(m);
+      c[m] -= (out.beta_near + ((m & 1) ? -out.beta_far : out.beta_far)) / (md * (md + 1) * (md + 2));
+      if (2 * m >= count) envelope = std::max(envelope, std::fabs(c[m]) * md * md * md * md);
+    }
+    for (std::size_t m = 0; m < count; ++m) {
+      out.c.sum += c[m];
+      out.c.order_weighted_sum += m * std::fabs(c[m]);
+    }
+    out.tail_constant = 2 * envelope;  // a factor 2 over the last half's envelope
+    const double tail = out.tail_at(at_min);
+    out.c.converged = tail <= tolerance_abs;
+    out.c.tail_bound = tail;
+    if (out.c.converged || count >= max_terms || pass >= 4) return out;
+    const double grow = std::max(1.5, 1.2 * std::pow(tail / tolerance_abs, 1 / 3.5));
+    count = std::min<std::size_t>(max_terms, static_cast<std::size_t>(count * grow));
+  }
+}
+
+}  // namespace sss

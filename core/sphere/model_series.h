@@ -1,0 +1,115 @@
+// The exact sphere solutions beyond the paper's (issue #12, PHYSICS.md §8): the per-order
+// factors of each boundary, the depth moments of the beam of sources, and the free terms.
+//
+// Every model's exitance is J(θ) = (1/4π) Σ_m f_m U_m P_m(cos θ), with U_m = h_m(r')/h_m(R0)
+// the source's moment (h_m = r^{−½} I_{m+½}(kr), ≤ (r'/R0)^m) and f_m the boundary's total
+// factor. The part that converges slowly (a source near r = R0) is taken out in closed
+// form, a free term F(θ), and the series keeps the rest:
+//   extrapolated  F = free-space flux (k + 1/d)(R0 − r' cos θ) e^{−kd}/d², series factor
+//                 E_m = (2m+1) λ_m IK_ν(kR) ρ_ν(kR0, kR)²/R0           (PHYSICS.md §5)
+//   robin         F = 2 e^{−kd}/(zb d) (the free field counted twice, J = Φ/(2A)), series
+//                 factor B_m = (2m+1)[1/(R0²(1 + zb λ_m)) − 2 IK_ν(kR0)/(R0 zb)]
+// with λ_m = h_m'/h_m at R0 = m/R0 + k² R0 s_ν(kR0), IK_ν = I_ν K_ν, R = R0 + zb.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <vector>
+
+#include "geometry.h"
+#include "medium.h"
+#include "sphere/sphere_model.h"
+#include "sphere_series.h"
+
+namespace sss {
+
+// Per-order factors of a boundary at r = R0 for orders 0..count−1.
+struct SurfaceFactors {
+  std::vector<double> series;     // E_m (extrapolated) or B_m (robin): after the free term
+  std::vector<double> total;      // f_m: extrapolated (2m+1)[1/R0² − λ_m(IK(kR0) − IK(kR)ρ²)/R0]
+                                  // + ... = the free flux's factor plus E_m; robin
+                                  // (2m+1)/(R0²(1 + zb λ_m))
+  std::vector<double> s_surface;  // s_ν(kR0), the denominator of the U_m steps
+};
+SurfaceFactors surface_factors(const MediumQuantities& q, double radius_mm,
+                               BoundaryModel boundary, std::size_t count);
+
+// The point source's series for the robin boundary, c_m = B_m U_m(R0 − z0), in long double,
+// until the rigorous tail bound |B_m| ≤ (2R0 + zb + zb(kR0)²/m)/(R0 zb (R0 + zb m)) (m ≥ 2)
+// times U_{M+1}/(1 − Q) is below tolerance_abs (Q the last step ratio of U, assumed
+// non-increasing as in sphere_series.h). The c_m change sign; `sum` is Σ|c_m|.
+SeriesCoefficients robin_point_coefficients(const MediumQuantities& q, double radius_mm,
+                                            double tolerance_abs, std::size_t max_terms,
+                                            const std::atomic<bool>* cancel = nullptr);
+
+// The free term of a point source at signed height r' on the axis (|r'| < R0), in the
+// units of the series (4π J): extrapolated the flux, robin 2 e^{−kd}/(zb d).
+double point_free_term(const MediumQuantities& q, double radius_mm, double source_height_mm,
+                       BoundaryModel boundary, const SurfacePoint& p);
+
+// Sources at radii r_j < R0 (depth_j = R0 − r_j, kept without cancellation), weights w_j
+// and cosines x_j of their polar angles about the axis: acc[m] += Σ_j w_j U_m(r_j) P_m(x_j)
+// for m < acc.size(). The nodes are taken in groups of consecutive entries (similar depths,
+// so callers order them by depth), each group's recurrences run side by side.
+struct SourceNodes {
+  std::vector<double> radius, depth, weight, cosine;
+  void add(double r, double d, double w, double x) {
+    radius.push_back(r);
+    depth.push_back(d);
+    weight.push_back(w);
+    cosine.push_back(x);
+  }
+};
+void accumulate_source_moments(const MediumQuantities& q, double radius_mm,
+                               const std::vector<double>& s_surface, const SourceNodes& nodes,
+                               std::vector<double>& acc);
+
+// The pencil beam: sources on the axis at depth t ∈ [0, 2R0], density σt' e^{−σt' t} per unit
+// total strength (PHYSICS.md §8 normalised by α'). Depth moments
+//   Ū_m = ∫ σt' e^{−σt' t} sgn(R0 − t)^m U_m(|R0 − t|) dt,  m < count,
+// by composite Gauss–Legendre on panels graded towards both poles on the scale R0/count.
+std::vector<double> beam_depth_moments(const MediumQuantities& q, double radius_mm,
+                                       const std::vector<double>& s_surface, std::size_t count,
+                                       const std::atomic<bool>* cancel = nullptr);
+
+// The beam's free term ∫ σt' e^{−σt' t} F(θ; R0 − t) dt by adaptive Gauss–Kronrod, with
+// its error estimate (units of 4π J). Diverges at θ = 0 (and at θ = π when the beam
+// reaches the far pole): callers refuse θ = 0.
+struct FreeTermValue {
+  double value = 0, error = 0;
+};
+FreeTermValue beam_free_term(const MediumQuantities& q, double radius_mm,
+                             BoundaryModel boundary, const SurfacePoint& p, double rel_tol);
+
+// The beam's series for either boundary. For robin the moments decay only like 1/m² (the
+// sources touch the boundary), so their asymptotics are summed in closed form (Kummer):
+//   (α_near + (−1)^m α_far)/(m(m+1)),  α_near = σt'(zb − 2R0)/zb², α_far = α_near e^{−2σt'R0}
+//   (exact), with Σ_{m≥1} P_m(x)/(m(m+1)) = 1 − 2 ln(1 + sin(θ/2));
+//   (β_near + (−1)^m β_far)/(m(m+1)(m+2)), β fitted at the last two orders, with
+//   Σ_{m≥1} P_m(x)/(m(m+1)(m+2)) = σ² ln σ − (1 + σ²) ln(1 + σ) + ¼ + σ, σ = sin(θ/2)
+// (at −x, i.e. the far pole's alternating part, with cos(θ/2)); the series keeps the
+// O(1/m⁴) rest. Its truncation error at θ is estimated (not bounded) from the last half's
+// envelope C/m⁴, doubled, with Bernstein's |P_m(cos θ)| ≤ √(2/(π m sin θ)).
+struct BeamSeries {
+  SeriesCoefficients c;      // the series part; c.tail_bound is not used for the beam
+  double alpha_near = 0, alpha_far = 0;  // robin only
+  double beta_near = 0, beta_far = 0;
+  double tail_constant = 0;  // C, the envelope of |c_m| m^p beyond the last order
+  double tail_power = 0;     // p: 4 for robin (after the closed forms), 0 for extrapolated
+  // Estimated truncation error at a sample (units of 4π J).
+  double tail_at(const SurfacePoint& p) const;
+  // The closed-form part at a sample (robin), 0 for extrapolated.
+  double closed_form_at(const SurfacePoint& p) const;
+};
+// `tolerance_abs` at the smallest θ asked for (`theta_min`, > 0); at most `max_terms` orders.
+BeamSeries beam_series(const MediumQuantities& q, double radius_mm, BoundaryModel boundary,
+                       double tolerance_abs, double theta_min, std::size_t max_terms,
+                       const std::atomic<bool>* cancel = nullptr);
+
+// Σ_{m≥1} P_m(cos θ)/(m(m+1)) = 1 − 2 ln(1 + sin(θ/2)); `far` gives the alternating sum
+// Σ (−1)^m P_m/(m(m+1)) = 1 − 2 ln(1 + cos(θ/2)).
+double legendre_inverse_pair_sum(const SurfacePoint& p, bool far);
+// Σ_{m≥1} P_m(cos θ)/(m(m+1)(m+2)), and its alternating form with `far`.
+double legendre_inverse_triple_sum(const SurfacePoint& p, bool far);
+
+}  // namespace sss

@@ -1,0 +1,44 @@
+#include "sphere/sphere_model.h"
+
+namespace sss {
+
+const char* source_name(SourceModel s) { return s == SourceModel::point ? "point" : "beam"; }
+
+const char* boundary_name(BoundaryModel b) {
+  return b == BoundaryModel::extrapolated ? "extrapolated" : "robin";
+}
+
+std::optional<SourceModel> source_from_name(const std::string& name) {
+  if (name == "point") return SourceModel::point;
+  if (name == "beam") return SourceModel::beam;
+  return std::nullopt;
+}
+
+std::optional<BoundaryModel> boundary_from_name(const std::string& name) {
+  if (name == "extrapolated") return BoundaryModel::extrapolated;
+  if (name == "robin") return BoundaryModel::robin;
+  return std::nullopt;
+}
+
+std::string model_label(const SphereModel& m) {
+  return std::string(source_name(m.source)) + "/" + boundary_name(m.boundary);
+}
+
+std::string model_description(const SphereModel& m) {
+  const std::string source = m.source == SourceModel::point
+                                 ? "point source at z0 = 1/sigma_t'"
+                                 : "beam of sources along the refracted ray";
+  const std::string boundary = m.boundary == BoundaryModel::extrapolated
+                                   ? "extrapolated boundary (fluence 0 on R0 + zb)"
+                                   : "partial-current (Robin) boundary on R0, J = fluence/(2A)";
+  return source + "; " + boundary;
+}
+
+std::vector<SphereModel> all_sphere_models() {
+  return {{SourceModel::point, BoundaryModel::extrapolated},
+          {SourceModel::point, BoundaryModel::robin},
+          {SourceModel::beam, BoundaryModel::extrapolated},
+          {SourceModel::beam, BoundaryModel::robin}};
+}
+
+}  // namespace sss

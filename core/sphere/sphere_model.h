@@ -1,0 +1,45 @@
+// Which exact sphere solution: the source model along the entering light and the boundary
+// condition on the sphere (PHYSICS.md §3, §8; issue #12). Every combination is the same
+// physical quantity: exitance per unit total source strength α' (mm^-2 for the pencil
+// beam), so α' times a column is the exitance per unit power entering.
+//
+//   point         one source of strength α' at z0 = 1/σt' under the entry point (the paper)
+//   beam          sources along the refracted ray, density σs' e^{−σt' t} per unit power
+//                 entering (t the path length inside, to where the ray leaves the sphere)
+//   extrapolated  Φ = 0 on r = R0 + zb, exitance J = −D ∂Φ/∂r at R0 (the paper)
+//   robin         the partial-current condition Φ + 2AD ∂Φ/∂r = 0 on r = R0, J = Φ/(2A)
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sss {
+
+enum class SourceModel { point, beam };
+enum class BoundaryModel { extrapolated, robin };
+
+struct SphereModel {
+  SourceModel source = SourceModel::point;
+  BoundaryModel boundary = BoundaryModel::extrapolated;
+  bool operator==(const SphereModel& o) const {
+    return source == o.source && boundary == o.boundary;
+  }
+  bool operator!=(const SphereModel& o) const { return !(*this == o); }
+};
+
+const char* source_name(SourceModel s);      // "point", "beam"
+const char* boundary_name(BoundaryModel b);  // "extrapolated", "robin"
+std::optional<SourceModel> source_from_name(const std::string& name);
+std::optional<BoundaryModel> boundary_from_name(const std::string& name);
+
+// "point/extrapolated", "beam/robin", ...: the short label of plots and tables.
+std::string model_label(const SphereModel& m);
+// One line for the `#` metadata and the status line, e.g. "beam of sources along the
+// refracted ray; partial-current (Robin) boundary on R0, J = Φ/(2A)".
+std::string model_description(const SphereModel& m);
+
+// The four combinations, the paper's first.
+std::vector<SphereModel> all_sphere_models();
+
+}  // namespace sss
