@@ -15,6 +15,7 @@ add_executable(sss-tests
   core/test_extended_reference.cpp
   core/test_curvature_study.cpp
   core/test_monte_carlo.cpp
+  core/sphere/test_model_reference.cpp
   core/sphere/test_sphere_models.cpp
   core/lighting/test_distant_light.cpp
   core/lighting/test_penner_lut.cpp

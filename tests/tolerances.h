@@ -45,4 +45,19 @@ inline double kelvin_relative(std::size_t m) {
 // from any modelling error, which shows at 1e-4 or more (a missing term, a wrong sign).
 constexpr double kFluxRelative = 1e-11;
 
+// Issue #12's requirement for the source/boundary models (point|beam × extrapolated|robin)
+// against the independent mpmath reference (tests/data/make_model_reference.py, whose own
+// estimated error is ≤ 1e-16 relative): relative, at s ≥ 0.5 mm. The issue sets it at the
+// accuracy a renderer can use, well below the diffusion model's own error, and loose
+// enough for the beams' slowly converging depth-integrated series (beam/robin's
+// coefficients fall only like 1/m); below 0.5 mm the beams diverge (1/s, log s) and only
+// the honesty check below applies.
+constexpr double kModelReferenceRelative = 1e-6;
+constexpr double kModelReferenceMinDistanceMm = 0.5;
+// The program's exact_error must cover |exact − reference|, allowing the reference its own
+// error (its est_rel_err, with this safety factor, as the estimate is not a strict bound)
+// and the final rounding of the double result (ε/2, doubled).
+constexpr double kModelReferenceErrorSafety = 4;
+constexpr double kModelReferenceRoundingRelative = 2 * kEps;
+
 }  // namespace sss::test

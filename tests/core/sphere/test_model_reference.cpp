@@ -1,0 +1,157 @@
+// The four exact-sphere models (source × boundary, core/sphere/sphere_model.h; issue #12)
+// against the independent mpmath reference tests/data/model_reference.csv
+// (tests/data/make_model_reference.py): the value to issue #12's relative accuracy at
+// s ≥ 0.5 mm, and the program's own error estimate honest everywhere.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "csv_rows.h"
+#include "medium.h"
+#include "sphere/sphere_model.h"
+#include "sphere_profile.h"
+#include "tolerances.h"
+
+using namespace sss;
+using namespace sss::test;
+
+namespace {
+
+struct ModelReferenceRow {
+  std::string label;  // "beam/robin", ...
+  SphereModel model;
+  Medium medium;
+  double radius_mm = 0;  // +inf: half-space
+  double distance_mm = 0;
+  long double value = 0;
+  double est_rel_err = 0;
+};
+
+std::vector<ModelReferenceRow> load_model_reference() {
+  const std::string path = std::string(SSS_TEST_DATA_DIR) + "/model_reference.csv";
+  std::vector<ModelReferenceRow> rows;
+  for (const auto& f :
+       csv_rows(path, "model,sigma_s,sigma_a,eta,radius_mm,distance_mm,value,est_rel_err", 8)) {
+    ModelReferenceRow r;
+    r.label = f[0];
+    const auto slash = r.label.find('/');
+    REQUIRE(slash != std::string::npos);
+    const auto source = source_from_name(r.label.substr(0, slash));
+    const auto boundary = boundary_from_name(r.label.substr(slash + 1));
+    INFO("model " << r.label);
+    REQUIRE(source.has_value());
+    REQUIRE(boundary.has_value());
+    r.model = {*source, *boundary};
+    r.medium = {std::strtod(f[1].c_str(), nullptr), std::strtod(f[2].c_str(), nullptr),
+                std::strtod(f[3].c_str(), nullptr)};
+    r.radius_mm = std::strtod(f[4].c_str(), nullptr);  // "inf" reads as +inf
+    r.distance_mm = std::strtod(f[5].c_str(), nullptr);
+    r.value = std::strtold(f[6].c_str(), nullptr);
+    r.est_rel_err = std::strtod(f[7].c_str(), nullptr);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+struct Worst {
+  std::size_t rows = 0;
+  double relative = 0;           // max |exact − ref|/ref over s ≥ kModelReferenceMinDistanceMm
+  std::string relative_where;
+  double error_over_allowed = 0;  // max |exact − ref| / (the honesty allowance)
+  std::string allowed_where;
+};
+
+std::string where(const ModelReferenceRow& r) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "σs'=%g σa=%g η=%g R0=%g s=%.17g", r.medium.sigma_s_per_mm,
+                r.medium.sigma_a_per_mm, r.medium.eta, r.radius_mm, r.distance_mm);
+  return buf;
+}
+
+}  // namespace
+
+TEST_CASE("source and boundary models match the independent mpmath reference",
+          "[core][sphere][reference][model]") {
+  const std::vector<ModelReferenceRow> rows = load_model_reference();
+  REQUIRE(rows.size() >= 100);
+
+  // One profile per (model, medium, radius): the rows of a case in file order.
+  std::map<std::string, Worst> worst;
+  for (const SphereModel& m : all_sphere_models()) worst[model_label(m)];
+  std::size_t begin = 0;
+  while (begin < rows.size()) {
+    const ModelReferenceRow& first = rows[begin];
+    std::size_t end = begin;
+    std::vector<double> distances;
+    while (end < rows.size() && rows[end].label == first.label &&
+           rows[end].medium.sigma_s_per_mm == first.medium.sigma_s_per_mm &&
+           rows[end].medium.sigma_a_per_mm == first.medium.sigma_a_per_mm &&
+           rows[end].medium.eta == first.medium.eta && rows[end].radius_mm == first.radius_mm) {
+      distances.push_back(rows[end].distance_mm);
+      ++end;
+    }
+    INFO(first.label << " " << to_string(first.medium) << " R0 = " << first.radius_mm);
+    ProfileOptions options;
+    options.model = first.model;
+    Profile p;
+    bool ok = true;
+    try {
+      p = sphere_profile(first.medium, first.radius_mm, distances, options);
+    } catch (const std::exception& e) {
+      ok = false;
+      FAIL_CHECK("sphere_profile threw: " << e.what());
+    }
+    if (ok) {
+      REQUIRE(p.exact.size() == distances.size());
+      REQUIRE(p.exact_error.size() == distances.size());
+      Worst& w = worst[first.label];
+      for (std::size_t i = 0; i < distances.size(); ++i) {
+        const ModelReferenceRow& r = rows[begin + i];
+        INFO("s = " << r.distance_mm << " mm: exact " << p.exact[i] << " ± " << p.exact_error[i]
+                    << ", reference " << static_cast<double>(r.value) << " (est. rel. err "
+                    << r.est_rel_err << ")");
+        REQUIRE(std::isfinite(p.exact[i]));
+        REQUIRE(r.value > 0);
+        const long double error = std::fabs(static_cast<long double>(p.exact[i]) - r.value);
+        const double relative = static_cast<double>(error / r.value);
+        // The program's estimate must cover its error, with the reference's own error
+        // (4× its estimate) and the final rounding to double allowed for.
+        const double allowed = p.exact_error[i] +
+                               static_cast<double>(r.value) *
+                                   (kModelReferenceErrorSafety * r.est_rel_err +
+                                    kModelReferenceRoundingRelative);
+        CHECK(static_cast<double>(error) <= allowed);
+        if (r.distance_mm >= kModelReferenceMinDistanceMm) {
+          CHECK(relative <= kModelReferenceRelative);
+          if (relative >= w.relative) {
+            w.relative = relative;
+            w.relative_where = where(r);
+          }
+        }
+        const double over = static_cast<double>(error) / allowed;
+        if (over >= w.error_over_allowed) {
+          w.error_over_allowed = over;
+          w.allowed_where = where(r);
+        }
+        ++w.rows;
+      }
+    }
+    begin = end;
+  }
+
+  std::printf("%-20s %5s %12s %14s  %s\n", "model", "rows", "max rel", "err/allowed", "worst at");
+  for (const auto& [label, w] : worst) {
+    std::printf("%-20s %5zu %12.3g %14.3g  %s\n", label.c_str(), w.rows, w.relative,
+                w.error_over_allowed, w.relative_where.c_str());
+    INFO(label << ": worst relative error " << w.relative << " at " << w.relative_where
+               << "; worst error/allowance " << w.error_over_allowed << " at " << w.allowed_where);
+    CAPTURE(w.rows);
+    CHECK(w.rows > 0);  // every model has reference rows
+    CHECK(w.relative <= kModelReferenceRelative);
+    CHECK(w.error_over_allowed <= 1.0);
+  }
+}
