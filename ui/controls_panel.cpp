@@ -71,6 +71,19 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
   ImGui::Checkbox("inf", &p.half_space);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Half-space: the planar dipole is exact");
 
+  // The exact side's model (sphere/sphere_model.h): a change recomputes like a parameter.
+  int source = static_cast<int>(p.model.source), boundary = static_cast<int>(p.model.boundary);
+  if (ImGui::Combo("Source (exact)", &source, "point\0beam\0"))
+    p.model.source = static_cast<SourceModel>(source);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("point: one source at z0 under the entry point (the paper)\n"
+                      "beam: sources along the refracted ray");
+  if (ImGui::Combo("Boundary (exact)", &boundary, "extrapolated\0robin\0"))
+    p.model.boundary = static_cast<BoundaryModel>(boundary);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("extrapolated: fluence 0 on R0 + zb (the paper)\n"
+                      "robin: partial-current condition on R0");
+
   ImGui::Separator();
   ImGui::Combo("Backend", &p.backend, "CPU\0OpenCL\0");
   ImGui::BeginDisabled(p.backend == 0);

@@ -1,6 +1,7 @@
 // The controls: σs', σa and radius on logarithmic sliders (Ctrl+click to type), η, mono
-// or RGB with linked or separate channels, the [JMLH01] presets, backend, precision,
-// accuracy and exposure. Edits ExplorerParams only.
+// or RGB with linked or separate channels, the [JMLH01] presets, the exact solution's
+// source and boundary, backend, precision, accuracy and exposure. Edits ExplorerParams
+// only.
 #pragma once
 
 #include <string>

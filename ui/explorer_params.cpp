@@ -7,7 +7,8 @@ bool ExplorerParams::operator==(const ExplorerParams& o) const {
          sigma_s_per_mm == o.sigma_s_per_mm && sigma_a_per_mm == o.sigma_a_per_mm &&
          eta == o.eta && radius_mm == o.radius_mm && half_space == o.half_space &&
          backend == o.backend && precision == o.precision && device == o.device &&
-         log10_tolerance == o.log10_tolerance && exposure == o.exposure &&
+         log10_tolerance == o.log10_tolerance && model == o.model &&
+         exposure == o.exposure &&
          show_planar == o.show_planar && log_distance == o.log_distance &&
          monte_carlo == o.monte_carlo && sphere_source == o.sphere_source &&
          light_polar_deg == o.light_polar_deg && light_azimuth_deg == o.light_azimuth_deg &&

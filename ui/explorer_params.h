@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "sphere/sphere_model.h"  // the model's enums and names (data only)
+
 namespace sss::ui {
 
 struct ExplorerParams {
@@ -21,6 +23,9 @@ struct ExplorerParams {
   int precision = 0;                  // 0 double, 1 float (OpenCL)
   int device = 0;
   float log10_tolerance = -16.0f;     // series truncation, relative to the peak
+  // The exact side's source and boundary (curves, split sphere, terminator plot); the
+  // dipole side is always the paper's.
+  SphereModel model;
   float exposure = 0.0f;              // stops
   bool show_planar = false;
   bool log_distance = false;

@@ -41,7 +41,9 @@ std::size_t table_samples_for(double radius_px);
 std::size_t zoomable_table_samples(const std::vector<Medium>& rgb, double radius_mm,
                                    double radius_px, double theta_max_rad);
 
-// Throws ParameterError on invalid media or radius (finite radius only).
+// Throws ParameterError on invalid media or radius (finite radius only). The exact side
+// is options.model's; for the beam (divergent at s = 0 and π R0) the θ = 0 sample repeats
+// the first positive one, and θ = π the one before it.
 SphereTable make_sphere_table(const std::vector<Medium>& rgb, double radius_mm,
                               std::size_t samples, const ProfileOptions& options = {},
                               SeriesSummer* summer = nullptr, double theta_max_rad = M_PI / 2);

@@ -497,7 +497,7 @@ TEST_CASE("mc --light directional prints rings of gamma with the diffusion colum
     else if (header.empty()) header = line;
     else rows.push_back(line);
   }
-  CHECK(header == "angle_deg,mc,mc_stderr,exact,dipole");
+  CHECK(header == "angle_deg,mc,mc_stderr,exact,dipole,model");
   REQUIRE(rows.size() == 7);
   const char* angles[] = {"0", "30", "60", "90", "120", "150", "180"};
   for (std::size_t i = 0; i < 7; ++i) {
@@ -513,7 +513,7 @@ TEST_CASE("mc --light directional prints rings of gamma with the diffusion colum
   // The default light is the pencil beam, its columns as before.
   const CliRun pencil = run_mc_command({"--radius", "10", "--samples", "2", "--max-distance", "4"});
   REQUIRE(pencil.status == 0);
-  CHECK_THAT(pencil.out, Catch::Contains("\ndistance_mm,mc,mc_stderr,exact,dipole\n") &&
+  CHECK_THAT(pencil.out, Catch::Contains("\ndistance_mm,mc,mc_stderr,exact,dipole,model\n") &&
                              Catch::Contains("(Fresnel, exact)") && !Catch::Contains("light:"));
 }
 

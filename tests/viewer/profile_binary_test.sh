@@ -19,6 +19,26 @@ grep -q 'sigma_a = -2 mm^-1 is outside the valid range \[0, 10 mm^-1\]' <<<"$err
 
 "$bin" profile --help | grep -q -- '--max-distance' || fail "--help lacks --max-distance"
 
+# The exact solution's model: a bad name and the beam's s = 0 are bad input (status 2,
+# nothing on stdout); the beam's default grid leaves s = 0 out.
+out=$("$bin" profile --sigma-s 1 --sigma-a 0.01 --radius 10 --distances 1 --source laser \
+      2>/tmp/sss_err.$$)
+status=$?
+err=$(cat /tmp/sss_err.$$); rm -f /tmp/sss_err.$$
+[ "$status" -eq 2 ] && [ -z "$out" ] || fail "--source laser exited $status, printed: $out"
+grep -q "^sss-explorer profile: --source: 'laser' is not one of point, beam" <<<"$err" ||
+  fail "--source laser said: $err"
+out=$("$bin" profile --sigma-s 1 --sigma-a 0.01 --radius 10 --distances 0,1 --source beam \
+      --boundary robin 2>/tmp/sss_err.$$)
+status=$?
+err=$(cat /tmp/sss_err.$$); rm -f /tmp/sss_err.$$
+[ "$status" -eq 2 ] && [ -z "$out" ] || fail "beam at s = 0 exited $status, printed: $out"
+grep -q 'distance = 0 mm.*(--distances)' <<<"$err" || fail "beam at s = 0 said: $err"
+out=$("$bin" profile --sigma-s 1 --sigma-a 0.01 --radius 10 --samples 3 --max-distance 2 \
+      --source beam --boundary robin) || fail "beam grid exited $?"
+grep -q '^# model: beam/robin (' <<<"$out" || fail "no '# model:' line for beam/robin"
+[ "$(grep -v '^#' <<<"$out" | sed -n 2p | cut -d, -f1)" = 1 ] || fail "beam grid starts at s = 0"
+
 # No OpenCL platform at all: the CPU path runs, and stderr says why.
 out=$(OCL_ICD_VENDORS=/nonexistent "$bin" profile --sigma-s 1 --sigma-a 0.01 --radius 10 \
       --distances 0,1 --backend opencl 2>/tmp/sss_err.$$) || fail "fallback exited $?"
@@ -36,4 +56,4 @@ env -u DISPLAY -u WAYLAND_DISPLAY "$bin" screenshot --material Skin1 --radius 10
 (cd "$tmp" && env -u DISPLAY -u WAYLAND_DISPLAY "$bin" 2>err.txt) || fail "main job exited $?"
 grep -q 'wrote sss-explorer-screenshot.png' "$tmp/err.txt" || fail "main job did not say where"
 rm -rf "$tmp"
-echo "profile binary: 7 passed, 0 failed"
+echo "profile binary: 8 passed, 0 failed"

@@ -321,7 +321,8 @@ TEST_CASE("explorer: the distant light's terminator plot, from the same lit resu
   // Per channel: exact (solid), dipole (dashed), local (dotted); and exact/dipole.
   REQUIRE(r.terminator.size() == 9);
   REQUIRE(r.terminator_ratio.size() == 3);
-  const char* kinds[3] = {"exact ", "dipole ", "local "};
+  // The exact curve's legend names its model, the paper's by default.
+  const char* kinds[3] = {"exact point/extrapolated ", "dipole ", "local "};
   for (std::size_t c = 0; c < 3; ++c) {
     for (int k = 0; k < 3; ++k) {
       const ui::PlotSeries& s = r.terminator[3 * c + k];
@@ -365,4 +366,53 @@ TEST_CASE("explorer: the pencil beam frames its glow by default, the whole spher
   CHECK(t.app.camera().zoom == Approx(2 * fitted));
   t.app.frame_default();
   CHECK_FALSE(t.app.user_camera());
+}
+
+TEST_CASE("explorer: the beam/robin model for the exact side, headless", "[viewer][ui][model]") {
+  Harness t;
+  t.app.params.radius_mm = 3;  // the curves reach the antipode, where the beam diverges too
+  t.frames(2);
+  REQUIRE(t.app.shown());
+  CHECK_THAT(t.app.status().summary, Catch::Contains("model point/extrapolated"));
+  const std::vector<double> point = t.app.shown()->reflectance[0].y;
+  const std::uint64_t generation = t.app.requested_generation();
+  // What the two combos set: a change recomputes like any parameter.
+  t.app.params.model = {SourceModel::beam, BoundaryModel::robin};
+  t.frames(2);
+  REQUIRE(t.app.requested_generation() == generation + 1);
+  REQUIRE(t.app.shown());
+  INFO(t.app.status().error);
+  CHECK(t.app.status().error.empty());
+  CHECK_THAT(t.app.status().summary, Catch::Contains("model beam/robin"));
+  const ComputeResult& r = *t.app.shown();
+  CHECK(r.params.model == t.app.params.model);
+  CHECK(r.reflectance[0].label == "exact beam/robin r");
+  CHECK(r.reflectance[1].label == "dipole r");
+  // Neither end of the curve is where the beam diverges: s = 0 and s = pi R0 are left out.
+  const std::vector<double>& s = r.reflectance[0].x;
+  CHECK(s.front() > 0);
+  CHECK(s.back() < M_PI * 3);
+  CHECK(std::isfinite(r.reflectance[0].y.front()));
+  CHECK(r.reflectance[0].y != point);
+  // The pencil table's θ = 0 (and θ = π) entries repeat their neighbours, finite.
+  REQUIRE(r.has_sphere);
+  const SphereTable& table = r.table;
+  for (int c = 0; c < 3; ++c) {
+    CHECK(table.exact_rgb[c] == table.exact_rgb[3 + c]);
+    CHECK(std::isfinite(table.exact_rgb[c]));
+    CHECK(table.exact_rgb[3 * (table.samples - 1) + c] == table.exact_rgb[3 * (table.samples - 2) + c]);
+  }
+  CHECK(std::isfinite(table.peak_luminance));
+  // Headless frames of the window draw it (for inspection: the test output folder).
+  const auto frame = t.frames(1);
+  CHECK(write_png(std::string(SSS_TEST_OUTPUT_DIR) + "/explorer-beam-robin.png", t.w, t.h, frame));
+  // The distant light: the terminator plot's exact curve is the chosen model (point/robin
+  // here: the lit beam's series is the costly one, and the choice reaches the core alike).
+  t.app.params.model = {SourceModel::point, BoundaryModel::robin};
+  t.app.params.sphere_source = ui::ExplorerParams::distant_light;
+  t.frames(2);
+  REQUIRE(t.app.shown());
+  REQUIRE(t.app.shown()->has_lit);
+  CHECK(t.app.shown()->terminator[0].label == "exact point/robin r");
+  CHECK_THAT(t.app.status().summary, Catch::Contains("model point/robin"));
 }

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli/arguments.h"
 #include "cli/commands.h"
 #include "reference_table.h"
+#include "lighting/distant_light.h"
 #include "sphere_profile.h"
 #include "tolerances.h"
 
@@ -246,4 +248,158 @@ TEST_CASE("sweep: a coarse grid over the domain passes every check", "[cli][swee
   std::ostringstream o2, e2;
   CHECK(cli::run({"sweep", "--points", "1"}, o2, e2) == 2);
   CHECK_THAT(e2.str(), Catch::Contains("points = 1 is outside the valid range [2, 40]"));
+}
+
+namespace {
+
+Run run_command(const std::string& command, const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  std::vector<std::string> all = {command};
+  all.insert(all.end(), args.begin(), args.end());
+  const int status = cli::run(all, out, err);
+  return {status, out.str(), err.str()};
+}
+
+// Everything after the line that echoes the command (which differs by the options).
+std::string after_command_line(const std::string& out, const std::string& echo) {
+  const auto at = out.find(echo);
+  REQUIRE(at != std::string::npos);
+  return out.substr(out.find('\n', at) + 1);
+}
+
+std::string model_line(const std::string& out) {
+  const auto at = out.find("\n# model: ");
+  return at == std::string::npos ? "" : out.substr(at + 1, out.find('\n', at + 1) - at - 1);
+}
+
+const std::vector<std::string> kMc = {"--sigma-s", "1", "--sigma-a", "0.01", "--radius", "10",
+                                      "--photons", "2000", "--samples", "3", "--max-distance", "6"};
+const std::vector<std::string> kLit = {"--sigma-s", "1", "--sigma-a", "0.01", "--radius", "10",
+                                       "--samples", "5"};
+
+}  // namespace
+
+TEST_CASE("--source and --boundary: bad values are refused for profile, lit and mc",
+          "[cli][profile][model][errors]") {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> commands = {
+      {"profile", with(kGood, {"--distances", "1"})}, {"lit", kLit}, {"mc", kMc}};
+  for (const auto& [command, base] : commands) {
+    for (const auto& [extra, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+             {{"--source", "laser"}, "--source: 'laser' is not one of point, beam"},
+             {{"--source", "Beam"}, "--source: 'Beam' is not one of point, beam"},
+             {{"--boundary", "dirichlet"}, "--boundary: 'dirichlet' is not one of extrapolated, robin"},
+             {{"--source", "beam", "--source", "point"}, "given twice"},
+             {{"--boundary"}, "--boundary"}}) {
+      const Run r = run_command(command, with(base, extra));
+      INFO(command << " " << cli::quote_command_line(extra) << "\nstderr: " << r.err);
+      CHECK(r.status == 2);
+      CHECK(r.out.empty());
+      CHECK_THAT(r.err, Catch::StartsWith("sss-explorer " + command + ": ") &&
+                            Catch::Contains(message));
+    }
+    const Run help = run_command(command, {"--help"});
+    CHECK_THAT(help.out, Catch::Contains("--source") && Catch::Contains("--boundary") &&
+                             Catch::Contains("point") && Catch::Contains("robin"));
+  }
+}
+
+TEST_CASE("--source and --boundary: the default output is the paper's, unchanged",
+          "[cli][profile][model]") {
+  const std::vector<std::string> explicit_model = {"--source", "point", "--boundary",
+                                                   "extrapolated"};
+  for (const auto& [command, base] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"profile", with(kGood, {"--samples", "5", "--max-distance", "4"})},
+           {"lit", kLit},
+           {"mc", kMc}}) {
+    INFO(command);
+    const Run plain = run_command(command, base);
+    const Run named = run_command(command, with(base, explicit_model));
+    REQUIRE(plain.status == 0);
+    REQUIRE(named.status == 0);
+    const std::string echo = command == "mc" ? "# sss-explorer mc " : "# command: ";
+    std::string a = after_command_line(plain.out, echo), b = after_command_line(named.out, echo);
+    if (command == "mc") {  // the throughput line is a timing
+      auto drop_timing = [](std::string s) {
+        const auto at = s.find("\n# cpu: ");
+        return s.erase(at + 1, s.find('\n', at + 1) - at);
+      };
+      a = drop_timing(a);
+      b = drop_timing(b);
+    }
+    CHECK(a == b);
+  }
+  // profile and lit say nothing of the paper's model (their output is as before); mc has a
+  // `model` column, and says which model it is.
+  CHECK(model_line(run_command("profile", with(kGood, {"--distances", "1"})).out).empty());
+  CHECK(model_line(run_command("lit", kLit).out).empty());
+  const Run mc = run_command("mc", kMc);
+  CHECK(model_line(mc.out) ==
+        "# model: point/extrapolated (" + model_description(SphereModel{}) + ")");
+  const Csv csv = parse(mc.out);
+  CHECK(csv.header == "distance_mm,mc,mc_stderr,exact,dipole,model");
+  REQUIRE(csv.rows.size() == 3);
+  for (const auto& row : csv.rows) {
+    REQUIRE(row.size() == 6);
+    CHECK(row[5] == row[3]);  // the paper's model is `exact`
+  }
+}
+
+TEST_CASE("--source beam --boundary robin: the # model: line and the chosen exact column",
+          "[cli][profile][model]") {
+  const SphereModel beam_robin{SourceModel::beam, BoundaryModel::robin};
+  const std::string line =
+      "# model: beam/robin (" + model_description(beam_robin) + ")";
+  const std::vector<std::string> options = {"--source", "beam", "--boundary", "robin"};
+  const Run profile = run_command("profile", with(kGood, with({"--distances", "1,2.5"}, options)));
+  REQUIRE(profile.status == 0);
+  CHECK(model_line(profile.out) == line);
+  const Csv csv = parse(profile.out);
+  CHECK(csv.header.rfind("distance_mm,exact,dipole,", 0) == 0);  // `exact` keeps its name
+  REQUIRE(csv.rows.size() == 2);
+  ProfileOptions o;
+  o.model = beam_robin;
+  const Profile p = sphere_profile({1.0, 0.01, 1.3}, 10.0, {1, 2.5}, o);
+  for (std::size_t i = 0; i < 2; ++i) CHECK(std::stod(csv.rows[i][1]) == p.exact[i]);
+  // Only the source, or only the boundary: the other stays the paper's.
+  const Run robin = run_command("profile", with(kGood, {"--distances", "1", "--boundary", "robin"}));
+  CHECK_THAT(model_line(robin.out), Catch::StartsWith("# model: point/robin ("));
+  // lit: point/robin (the lit beam's series is the costly one; the option reaches the
+  // core alike).
+  const Run lit = run_command("lit", with(kLit, {"--boundary", "robin"}));
+  REQUIRE(lit.status == 0);
+  CHECK(model_line(lit.out) ==
+        "# model: point/robin (" +
+            model_description({SourceModel::point, BoundaryModel::robin}) + ")");
+  CHECK(parse(lit.out).header.rfind("angle_deg,exact,dipole,", 0) == 0);
+  LitOptions lo;
+  lo.model = {SourceModel::point, BoundaryModel::robin};
+  const LitProfile lp = lit_profile({1.0, 0.01, 1.3}, 10.0, {0, 45, 90, 135, 180}, lo);
+  const Csv lit_csv = parse(lit.out);
+  REQUIRE(lit_csv.rows.size() == 5);
+  for (std::size_t i = 0; i < 5; ++i) CHECK(std::stod(lit_csv.rows[i][1]) == lp.exact[i]);
+  const Run mc = run_command("mc", with(kMc, options));
+  REQUIRE(mc.status == 0);
+  CHECK(model_line(mc.out) == line);
+}
+
+TEST_CASE("profile --source beam: no s = 0 row on the uniform grid, and s = 0 listed is refused",
+          "[cli][profile][model]") {
+  const std::vector<std::string> grid = with(kGood, {"--samples", "5", "--max-distance", "4"});
+  const Csv point = parse(run_command("profile", grid).out);
+  const Run r = run_command("profile", with(grid, {"--source", "beam"}));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Csv beam = parse(r.out);
+  REQUIRE(point.rows.size() == 5);
+  REQUIRE(beam.rows.size() == 4);  // the point source's distances but s = 0
+  CHECK(point.rows[0][0] == "0");
+  for (std::size_t i = 0; i < 4; ++i) CHECK(beam.rows[i][0] == point.rows[i + 1][0]);
+  CHECK_THAT(r.out, Catch::Contains("# below_error samples: 0 of 4"));
+  // Where the beam diverges, s = 0 and the antipode s = pi R0, the core refuses the
+  // distance; a grid ending at the antipode is refused naming --max-distance.
+  require_refusal(with(kGood, {"--distances", "0,1", "--source", "beam"}), "distance = 0 mm");
+  require_refusal(with(kGood, {"--distances", "0,1", "--source", "beam"}), "(--distances)");
+  require_refusal(with(kGood, {"--samples", "3", "--max-distance", "31.415926535897931",
+                               "--source", "beam"}),
+                  "max-distance = 31.41592653589793 mm is outside the valid range");
 }

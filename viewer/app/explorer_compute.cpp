@@ -12,6 +12,7 @@
 #include "opencl_series.h"
 #include "parameter_error.h"
 #include "series_summer.h"
+#include "sphere/sphere_model.h"
 
 namespace sss {
 namespace {
@@ -26,15 +27,22 @@ const char* channel_name(std::size_t channel, bool rgb) {
   return rgb ? (channel == 0 ? "r" : channel == 1 ? "g" : "b") : "";
 }
 
+// The exact curve's legend names its model: "exact beam/robin r".
+std::string exact_label(const SphereModel& model, const std::string& channel) {
+  return "exact " + model_label(model) + (channel.empty() ? "" : " " + channel);
+}
+
 // B(γ)/E0 per channel and the lit sphere's table, from one call to the core; the
 // terminator plot: exact solid, the paper's dipole dashed, the local model dotted, and
 // exact/dipole against γ. The full result takes the core's defaults (every 2° plus the
 // terminator's samples, interpolation error ~2e-4 of B where B is smooth); a preview
 // every 4° (four times that) at a looser series tolerance.
-void compute_lit(const std::vector<Medium>& media, double radius, bool rgb, bool preview,
-                 const std::atomic<bool>* cancel, SeriesSummer* summer, ComputeResult& r) {
+void compute_lit(const std::vector<Medium>& media, double radius, bool rgb,
+                 const SphereModel& model, bool preview, const std::atomic<bool>* cancel,
+                 SeriesSummer* summer, ComputeResult& r) {
   LitOptions options;
   options.cancel = cancel;
+  options.model = model;
   if (preview) options.tolerance = 1e-5;
   const std::vector<double> angles =
       preview ? lit_table_angles_deg(media, radius, 46) : lit_table_angles_deg(media, radius);
@@ -45,7 +53,7 @@ void compute_lit(const std::vector<Medium>& media, double radius, bool rgb, bool
     const LitProfile& pr = r.lit[c];
     const std::string name = channel_name(c, rgb);
     const unsigned col = colour(int(c), rgb);
-    ui::PlotSeries exact{"exact " + name, col, false, pr.angle_deg, {}};
+    ui::PlotSeries exact{exact_label(model, name), col, false, pr.angle_deg, {}};
     ui::PlotSeries dipole{"dipole " + name, col, true, pr.angle_deg, pr.dipole};
     ui::PlotSeries local{"local " + name, col, false, pr.angle_deg, pr.local};
     local.dotted = true;
@@ -70,21 +78,25 @@ std::vector<Medium> media_of(const ui::ExplorerParams& p) {
 }
 
 // Distances for the curves: up to a few transport lengths of the least absorbing
-// channel, at most the antipode.
+// channel, at most the antipode. The beam's profile diverges at s = 0 and at the antipode
+// (the core refuses both): its linear grid starts where the logarithmic one does, at 1e-3
+// of the end, and ends 1e-3 of π R0 short of the antipode.
 std::vector<double> plot_distances(const std::vector<Medium>& media, double radius,
-                                   bool log_spacing, std::size_t n) {
+                                   bool log_spacing, std::size_t n, const SphereModel& model) {
   double reach = 0;
   for (const Medium& m : media) {
     const MediumQuantities q = derive(m);
     const double transport = q.sigma_tr_per_mm > 0 ? 6.0 / q.sigma_tr_per_mm : 200.0;
     reach = std::max(reach, std::max(transport, 12 * (q.z0_mm + 2 * q.zb_mm)));
   }
-  const double end = std::min({reach, 200.0, max_distance_mm(radius)});
+  const bool beam = model.source == SourceModel::beam;
+  const double end = std::min({reach, 200.0, max_distance_mm(radius) * (beam ? 1 - 1e-3 : 1)});
   std::vector<double> s(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double t = static_cast<double>(i) / static_cast<double>(n - 1);
     s[i] = log_spacing ? end * std::pow(10.0, -3.0 * (1 - t)) : end * t;
   }
+  if (beam && !log_spacing) s[0] = end * 1e-3;
   return s;
 }
 
@@ -103,6 +115,7 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
     for (const Medium& m : media) validate_radius(m, radius);
     ProfileOptions options;
     options.cancel = cancel;
+    options.model = p.model;
     options.tolerance = request.preview ? std::max(1e-8, std::pow(10.0, p.log10_tolerance))
                                         : std::pow(10.0, p.log10_tolerance);
     std::unique_ptr<SeriesSummer> summer;
@@ -114,7 +127,7 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
       summer = make_opencl_summer(o, &fallback);
     }
     const std::vector<double> s =
-        plot_distances(media, radius, p.log_distance, request.preview ? 160 : 480);
+        plot_distances(media, radius, p.log_distance, request.preview ? 160 : 480, p.model);
     const std::vector<Profile> profiles = sphere_profiles(media, radius, s, options, summer.get());
     std::size_t terms = 0;
     double worst_error = 0, unresolved_from = INFINITY;
@@ -122,7 +135,7 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
       const Profile& pr = profiles[c];
       terms = std::max(terms, pr.terms);
       const char* name = channel_name(c, p.rgb);
-      ui::PlotSeries exact{std::string("exact ") + name, colour(int(c), p.rgb), false, s, {}};
+      ui::PlotSeries exact{exact_label(p.model, name), colour(int(c), p.rgb), false, s, {}};
       ui::PlotSeries dipole{std::string("dipole ") + name, colour(int(c), p.rgb), true, s, pr.dipole};
       ui::PlotSeries ratio{std::string("exact/dipole ") + name, colour(int(c), p.rgb), false, s, {}};
       for (std::size_t i = 0; i < s.size(); ++i) {
@@ -154,14 +167,16 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
     double lit_ms = 0;
     if (request.lit && r.has_sphere) {
       const auto lit_start = std::chrono::steady_clock::now();
-      compute_lit(media, radius, p.rgb, request.preview, cancel, summer.get(), r);
+      compute_lit(media, radius, p.rgb, p.model, request.preview, cancel, summer.get(), r);
       lit_ms = std::chrono::duration<double>(std::chrono::steady_clock::now() - lit_start).count() * 1e3;
     }
     r.milliseconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * 1e3;
     char text[512];
-    std::snprintf(text, sizeof text, "%s %.1f ms, %zu terms, %s%s%s; error estimate <= %.1e of the peak",
-                  request.preview ? "preview" : "full", r.milliseconds, terms,
+    std::snprintf(text, sizeof text,
+                  "%s %.1f ms, model %s, %zu terms, %s%s%s; error estimate <= %.1e of the peak",
+                  request.preview ? "preview" : "full", r.milliseconds,
+                  model_label(p.model).c_str(), terms,
                   profiles.empty() ? "" : profiles[0].summed_on.c_str(),
                   fallback.empty() ? "" : " (OpenCL unavailable: ",
                   fallback.empty() ? "" : (fallback + ")").c_str(), worst_error);

@@ -8,6 +8,7 @@
 #include "materials.h"
 #include "parameter_error.h"
 #include "png_file.h"
+#include "sphere/sphere_model.h"
 
 namespace sss {
 namespace {
@@ -64,6 +65,9 @@ std::string figure_command(const ui::ExplorerParams& p, const std::string& prefi
   if (p.backend == 1)
     c += " --backend opencl --precision " + std::string(p.precision ? "float" : "double") +
          " --device " + std::to_string(p.device);
+  if (p.model != SphereModel{})
+    c += std::string(" --source ") + source_name(p.model.source) + " --boundary " +
+         boundary_name(p.model.boundary);
   if (p.log_distance) c += " --log-distance";
   if (p.show_planar) c += " --planar";
   c += " --width " + std::to_string(window_width) + " --height " + std::to_string(window_height);
@@ -94,6 +98,8 @@ std::vector<std::string> write_figure(const ui::ExplorerParams& p, const Compute
   c << "# radius=" << (p.half_space ? std::string("inf") : format_number(p.radius_mm))
     << " mm; series tolerance " << format_number(std::pow(10.0, p.log10_tolerance))
     << " of the peak\n";
+  if (p.model != SphereModel{})
+    c << "# model: " << model_label(p.model) << " (" << model_description(p.model) << ")\n";
   c << "# units: distance_mm in mm; reflectances per unit source power in mm^-2 (paper eq. 5);"
        " exact_status_* is below_error where exact does not exceed its error bound\n";
   c << "distance_mm";
@@ -124,7 +130,8 @@ std::vector<std::string> write_figure(const ui::ExplorerParams& p, const Compute
     << "  \"material\": \"" << (p.material >= 0 ? jensen_materials()[p.material].name : "custom")
     << "\",\n  \"sigma_s_per_mm\": " << array(p.sigma_s_per_mm, p.rgb)
     << ",\n  \"sigma_a_per_mm\": " << array(p.sigma_a_per_mm, p.rgb)
-    << ",\n  \"eta\": " << format_number(p.eta) << ",\n  \"radius_mm\": "
+    << ",\n  \"eta\": " << format_number(p.eta) << ",\n  \"model\": \"" << model_label(p.model)
+    << "\",\n  \"radius_mm\": "
     << (p.half_space ? std::string("\"inf\"") : format_number(p.radius_mm))
     << ",\n  \"tolerance\": " << format_number(std::pow(10.0, p.log10_tolerance))
     << ",\n  \"exposure_stops\": " << format_number(p.exposure) << ",\n  \"backend\": \""

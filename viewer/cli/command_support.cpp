@@ -70,6 +70,25 @@ ResolvedBackend resolve_backend(const Arguments& a) {
   return r;
 }
 
+SphereModel resolve_model(const Arguments& a) {
+  SphereModel m;
+  if (const auto name = a.text("source")) {
+    const auto s = source_from_name(*name);
+    if (!s) throw UsageError("--source: '" + *name + "' is not one of point, beam");
+    m.source = *s;
+  }
+  if (const auto name = a.text("boundary")) {
+    const auto b = boundary_from_name(*name);
+    if (!b) throw UsageError("--boundary: '" + *name + "' is not one of extrapolated, robin");
+    m.boundary = *b;
+  }
+  return m;
+}
+
+void write_model_line(const SphereModel& m, std::ostream& out) {
+  out << "# model: " << model_label(m) << " (" << model_description(m) << ")\n";
+}
+
 void write_medium_lines(const ResolvedMedium& r, const MediumQuantities& q, std::ostream& out) {
   out << "# medium: " << to_string(r.medium);
   if (!r.material_note.empty()) out << " (" << r.material_note << ")";

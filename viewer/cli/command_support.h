@@ -9,6 +9,7 @@
 
 #include "medium.h"
 #include "series_summer.h"
+#include "sphere/sphere_model.h"
 
 namespace sss::cli {
 
@@ -29,6 +30,14 @@ struct ResolvedBackend {
   int device = -1;
 };
 ResolvedBackend resolve_backend(const Arguments& a);
+
+// --source point|beam and --boundary extrapolated|robin: the exact sphere solution of
+// `profile`, `lit` and `mc` (sphere/sphere_model.h); the paper's point/extrapolated when
+// neither is given.
+SphereModel resolve_model(const Arguments& a);
+
+// The '# model:' metadata line: "# model: beam/robin (beam of sources ...; ...)".
+void write_model_line(const SphereModel& m, std::ostream& out);
 
 // The '# medium:' and '# derived:' metadata lines of the CSV commands.
 void write_medium_lines(const ResolvedMedium& r, const MediumQuantities& q, std::ostream& out);

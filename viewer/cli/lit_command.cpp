@@ -17,6 +17,7 @@ SYNOPSIS
     sss-explorer lit --sigma-s S --sigma-a A --radius R [--eta E]
                      (--angles a1,a2,... | --samples N)
                      [--material NAME --channel r|g|b] [--tolerance T]
+                     [--source point|beam] [--boundary extrapolated|robin]
                      [--backend cpu|opencl] [--precision double|float] [--device N]
 
 DESCRIPTION
@@ -28,7 +29,9 @@ DESCRIPTION
         B(gamma)/E0 = alpha' R0^2 Int R(theta(x_i, x_o)) Ft(mu_i) max(mu_i, 0) dOmega_i
     with R the per-unit-source kernel of `sss-explorer profile` and gamma the angle
     between x_o's normal and the direction towards the light: 0 faces the light, 90 is
-    the terminator, 180 the dark pole.
+    the terminator, 180 the dark pole. --source beam puts the entering power on sources
+    along each refracted ray instead of at z0, and --boundary robin changes the exact
+    kernel's boundary condition; the dipoles and `local` stay the paper's.
 
     The correction series of the exact kernel is integrated by Funk-Hecke (its Legendre
     coefficients times the moments of the clamped, Fresnel-weighted cosine); the free
@@ -39,21 +42,28 @@ DESCRIPTION
 OPTIONS
     --sigma-s, --sigma-a, --eta, --radius, --material, --channel
                        as for `sss-explorer profile` (radius 'inf': the flat surface,
-                       where every column is `local`)
+                       where every column is `local`, but for another --source or
+                       --boundary exact is that model's flat surface)
     --angles LIST      comma-separated angles gamma, degrees, each in [0, 180]
     --samples N        N evenly spaced angles from 0 to 180 (2 <= N <= 100000)
     --tolerance T      relative accuracy where B is at least 1e-3 of its peak, in
                        [1e-12, 1e-3]; default 1e-7 (the absolute target is T x 1e-3 of
                        the flat surface's peak)
+    --source M         the exact column's source, point (default) or beam, as for
+                       `profile`
+    --boundary B       the exact column's boundary, extrapolated (default) or robin, as
+                       for `profile`
     --backend, --precision, --device
                        where the correction series is summed, as for `profile`
     --help             this text
 
 OUTPUT
-    CSV on stdout, '#' lines first: the command, the parameters, the light, the units,
-    the series. Columns:
+    CSV on stdout, '#' lines first: the command, the parameters, the model ('# model:',
+    when --source or --boundary is not the paper's), the light, the units, the series.
+    Columns:
       angle_deg     gamma, degrees
-      exact         B/E0 with the exact sphere kernel
+      exact         B/E0 with the exact sphere kernel of the chosen --source and
+                    --boundary
       dipole        B/E0 with the paper's dipole on the sphere (3-D distances)
       chord_dipole  B/E0 with the planar dipole at the chord distance (renderers)
       local         Ft(cos gamma) max(cos gamma, 0) x Jensen's total diffuse reflectance
@@ -73,7 +83,8 @@ namespace {
 
 const std::vector<std::string> kValueOptions = {
     "sigma-s", "sigma-a", "eta",       "radius", "angles",   "samples",
-    "material", "channel", "backend", "precision", "device", "tolerance"};
+    "material", "channel", "backend", "precision", "device", "tolerance",
+    "source",   "boundary"};
 
 struct ResolvedLit {
   ResolvedMedium medium;
@@ -88,6 +99,7 @@ ResolvedLit resolve(const Arguments& a) {
   r.backend = resolve_backend(a);
   if (const auto t = a.number("tolerance")) r.options.tolerance = *t;
   require_in_range("tolerance", r.options.tolerance, 1e-12, 1e-3, "");
+  r.options.model = resolve_model(a);
   const bool listed = a.has("angles"), sampled = a.has("samples");
   if (listed == sampled) throw UsageError("give either --angles or --samples");
   if (listed) {
@@ -109,6 +121,7 @@ void write_lit(const std::vector<std::string>& args, const ResolvedLit& r, const
          " (arXiv 1010.2623) beside the dipole [JMLH01]\n";
   out << "# command: sss-explorer lit " << quote_command_line(args) << "\n";
   write_medium_lines(r.medium, p.quantities, out);
+  if (r.options.model != SphereModel{}) write_model_line(r.options.model, out);
   out << "# light: distant and collimated; angle_deg = gamma between the surface normal and"
          " the direction towards the light (0 faces it, 90 terminator, 180 dark pole)\n";
   out << "# units: B/E0, exitance per unit irradiance on a plane facing the light,"

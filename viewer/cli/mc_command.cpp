@@ -26,6 +26,7 @@ SYNOPSIS
                     [--light pencil]
                     (--distances d1,d2,... | --samples N --max-distance D)
                     [--seed K] [--batches B] [--backend cpu|opencl] [--device N]
+                    [--source point|beam] [--boundary extrapolated|robin]
     sss-explorer mc ... --light directional (--angles a1,a2,... | --samples N)
                     [--ring-width W]
 
@@ -52,20 +53,27 @@ DESCRIPTION
     W = --ring-width, default 2 degrees. Rings overlap when W exceeds their spacing:
     an exit then counts in each.
 
+    --source point|beam and --boundary extrapolated|robin choose the exact sphere
+    solution in the `model` column, as for `profile`. The default, point/extrapolated,
+    is the paper's: then `model` equals `exact`.
+
 OUTPUT
     CSV on stdout, '#' lines first: the command, the parameters (directional: the light
     and the ring width), the total diffuse reflectance, the absorbed fraction, the
     specular reflection at entry (pencil: exact; directional: sampled), the weight left
-    at the interaction cap, their sum, and the throughput; fractions are of the incident
-    power, under the directional light of the power on the projected disk (E0 pi R^2).
+    at the interaction cap, their sum, the throughput, and the `model` column's model
+    ('# model:'); fractions are of the incident power, under the directional light of
+    the power on the projected disk (E0 pi R^2).
     Pencil columns: distance_mm (ring centre), mc and mc_stderr (exitance per unit area
     per unit incident power, mm^-2), exact and dipole (the diffusion solutions as the
     same quantity: T0 alpha' R with T0 the entry's Fresnel transmittance, averaged over
-    the ring's area; empty where R < 1.01 z0 leaves the sphere solution undefined).
+    the ring's area; empty where R < 1.01 z0 leaves the sphere solution undefined),
+    model (the exact sphere solution of --source and --boundary, the same quantity).
     Directional columns: angle_deg (a_i), mc and mc_stderr (exitance per unit
     irradiance E0, dimensionless: the ring's weight over its area times pi R^2 over
     the photons), exact and dipole (B/E0 of the diffusion solutions under the distant
-    light, averaged over the ring's area; empty where R < 1.01 z0).
+    light, averaged over the ring's area; empty where R < 1.01 z0), model (as exact,
+    of --source and --boundary).
     A progress bar goes to stderr when it is a terminal.
 )";
 
@@ -122,12 +130,13 @@ int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream
     const Arguments a(args,
                       {"sigma-s", "sigma-a", "radius", "eta", "g", "photons", "light", "distances",
                        "samples", "max-distance", "angles", "ring-width", "seed", "batches",
-                       "backend", "device"},
+                       "backend", "device", "source", "boundary"},
                       {"help"});
     if (a.has("help")) {
       out << kMcHelp;
       return 0;
     }
+    const SphereModel model = resolve_model(a);
     McOptions o;
     for (const char* required : {"sigma-s", "sigma-a", "radius", "photons"})
       if (!a.has(required)) throw UsageError(std::string("missing --") + required);
@@ -181,13 +190,14 @@ int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream
     const McTally tally = device ? device->run(o, progress) : mc_run_cpu(o, progress);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     McResult r = mc_estimate(o, tally);
-    const DiffusionRings d = diffusion_rings(o);
+    const DiffusionRings d = diffusion_rings(o, model);
     out << "# sss-explorer mc " << quote_command_line(args) << "\n";
     out << "# sigma_s=" << format_number(o.sigma_s_per_mm) << " mm^-1 (g=" << format_number(o.g)
         << ", sigma_s'=" << format_number(o.sigma_s_per_mm * (1 - o.g)) << "), sigma_a="
         << format_number(o.sigma_a_per_mm) << " mm^-1, eta=" << format_number(o.eta)
         << ", radius=" << (std::isinf(o.radius_mm) ? std::string("inf") : format_number(o.radius_mm) + " mm")
         << ", photons=" << o.photons << ", seed=" << o.seed << ", batches=" << o.batches << "\n";
+    write_model_line(model, out);
     if (directional)
       out << "# light: directional, from +z over the projected disk (E0 pi R^2); ring width = "
           << format_number(o.ring_width_deg)
@@ -208,7 +218,7 @@ int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream
     std::snprintf(line, sizeof line, "%.4g s, %.4g photons/s", seconds, double(o.photons) / seconds);
     out << "# " << (device ? device->describe() : std::string("cpu")) << ": " << line << "\n";
     if (!d.note.empty()) out << "# " << d.note << "\n";
-    out << (directional ? "angle_deg" : "distance_mm") << ",mc,mc_stderr,exact,dipole\n";
+    out << (directional ? "angle_deg" : "distance_mm") << ",mc,mc_stderr,exact,dipole,model\n";
     for (std::size_t i = 0; i < r.exitance.size(); ++i) {
       auto cell = [](double v) {
         char b[40];
@@ -218,7 +228,7 @@ int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream
       };
       out << cell(directional ? r.ring_angle_deg[i] : r.ring_centre_mm[i]) << ',' << cell(r.exitance[i].value) << ','
           << cell(r.exitance[i].standard_error) << ',' << cell(d.exact[i]) << ','
-          << cell(d.dipole[i]) << '\n';
+          << cell(d.dipole[i]) << ',' << cell(d.model[i]) << '\n';
     }
     return 0;
   });

@@ -21,6 +21,7 @@ SYNOPSIS
     sss-explorer profile --sigma-s S --sigma-a A --radius R [--eta E]
                          (--distances d1,d2,... | --samples N --max-distance D)
                          [--material NAME --channel r|g|b] [--tolerance T]
+                         [--source point|beam] [--boundary extrapolated|robin]
                          [--backend cpu|opencl] [--precision double|float]
                          [--device N]
 
@@ -30,17 +31,29 @@ OPTIONS
     --eta E            relative refractive index n_inside/n_outside, in [1, 2];
                        default 1.3
     --radius R         sphere radius R0, mm, in [1.01 z0, 1e4] with z0 = 1/(S + A);
-                       'inf' for the half-space (then exact = planar dipole, and
-                       distances go up to 1e6 mm)
+                       'inf' for the half-space (then exact = planar dipole for the
+                       paper's model, and distances go up to 1e6 mm)
     --distances LIST   comma-separated geodesic distances from the entry point, mm,
                        each in [0, pi R0]
-    --samples N        N evenly spaced distances from 0 to --max-distance (2 <= N <= 1e6)
-    --max-distance D   mm, in (0, pi R0]
+    --samples N        N evenly spaced distances from 0 to --max-distance (2 <= N <= 1e6);
+                       with --source beam the first of them, s = 0, is left out (N - 1
+                       rows, at the same distances as the point source's)
+    --max-distance D   mm, in (0, pi R0]; below pi R0 with --source beam
     --material NAME    a measured material of Jensen et al. 2001 (case-insensitive):
                        Apple, Chicken1, Chicken2, Cream, Ketchup, Marble, Potato,
                        Skimmilk, Skin1, Skin2, Spectralon, Wholemilk. Sets S, A and E of
                        the --channel; explicit --sigma-s/--sigma-a/--eta override them.
     --channel C        r, g or b (default r), with --material
+    --source M         the exact column's source: point (default, the paper's: one
+                       source of strength alpha' at z0 = 1/sigma_t' under the entry
+                       point) or beam (sources along the refracted ray, density
+                       sigma_s' exp(-sigma_t' t) per unit power entering). The beam's
+                       profile diverges where the ray enters and leaves, s = 0 and
+                       s = pi R0: a listed distance there is refused
+    --boundary B       the exact column's boundary condition: extrapolated (default, the
+                       paper's: fluence 0 on R0 + zb, exitance -D dPhi/dr at R0) or robin
+                       (the partial-current condition Phi + 2AD dPhi/dr = 0 on R0,
+                       exitance Phi/(2A))
     --backend B        where the series is summed: cpu (default) or opencl. If the
                        OpenCL device cannot be used (no platform, no such device, no
                        fp64 for double, a failed build) the CPU path runs instead and
@@ -57,9 +70,11 @@ OPTIONS
 
 OUTPUT
     CSV on stdout. Lines starting with '#' carry metadata: the command, the resolved and
-    derived parameters, the number of series terms and the truncation bound. Columns:
+    derived parameters, the model ('# model:', when --source or --boundary is not the
+    paper's), the number of series terms and the truncation bound. Columns:
       distance_mm     geodesic distance s = R0 theta from the entry point, mm
-      exact           exact diffusion solution on the sphere, mm^-2 per unit power
+      exact           exact diffusion solution on the sphere, mm^-2 per unit power, of
+                      the chosen --source and --boundary (the same quantity for each)
       dipole          the paper's dipole on the sphere (real source z0 under the entry
                       point, image z0 + 2 zb above it, 3-D distances), mm^-2
       planar_dipole   eq. (5) at rho = s (the half-space), mm^-2
@@ -80,7 +95,8 @@ namespace {
 
 const std::vector<std::string> kValueOptions = {
     "sigma-s",  "sigma-a", "eta",     "radius",    "distances", "samples", "max-distance",
-    "material", "channel", "backend", "precision", "device",    "tolerance"};
+    "material", "channel", "backend", "precision", "device",    "tolerance",
+    "source",   "boundary"};
 
 struct ResolvedProfile {
   ResolvedMedium medium;
@@ -94,6 +110,7 @@ ResolvedProfile resolve(const Arguments& a) {
   r.medium = resolve_medium(a);
   r.backend = resolve_backend(a);
   if (const auto t = a.number("tolerance")) r.options.tolerance = *t;
+  r.options.model = resolve_model(a);
   validate_options(r.options);
 
   const bool listed = a.has("distances");
@@ -109,11 +126,18 @@ ResolvedProfile resolve(const Arguments& a) {
     if (*n < 2 || *n > 1000000)
       throw ParameterError("samples", static_cast<double>(*n), "[2, 1000000]", "");
     const double limit = max_distance_mm(r.medium.radius_mm);
+    const bool beam = r.options.model.source == SourceModel::beam;
+    if (beam && !(*d > 0 && *d < limit))  // the beam diverges where it leaves, s = pi R0
+      throw ParameterError("max-distance", *d,
+                           "(0, " + format_number(limit) + " mm) for the beam source", "mm");
     if (!(*d > 0 && *d <= limit))
       throw ParameterError("max-distance", *d, "(0, " + format_number(limit) + " mm]", "mm");
     for (long long i = 0; i < *n; ++i)
       r.distances.push_back(i == *n - 1 ? *d : *d * static_cast<double>(i) /
                                                      static_cast<double>(*n - 1));
+    // The beam's profile diverges at s = 0: the grid keeps its other distances, so that
+    // rows line up with the point source's.
+    if (r.options.model.source == SourceModel::beam) r.distances.erase(r.distances.begin());
   }
   return r;
 }
@@ -125,12 +149,16 @@ void write_profile(const std::vector<std::string>& args, const ResolvedProfile& 
          " beside the dipole [JMLH01]\n";
   out << "# command: sss-explorer profile " << quote_command_line(args) << "\n";
   write_medium_lines(r.medium, q, out);
+  if (r.options.model != SphereModel{}) write_model_line(r.options.model, out);
   out << "# units: distance in mm; reflectance per unit source power in mm^-2 (paper eq. 5);"
          " multiply by albedo for Jensen's R_d\n";
   out << "# series: summed on " << p.summed_on << "; coefficients in long double on the CPU; terms="
       << p.terms << ", truncation_bound=" << format_number(p.truncation_bound)
-      << " mm^-2, tolerance=" << format_number(r.options.tolerance)
-      << ", converged=" << (p.converged ? "yes" : "NO") << "\n";
+      << " mm^-2, tolerance=" << format_number(r.options.tolerance);
+  if (r.options.model.source == SourceModel::beam && r.options.tolerance < kBeamToleranceFloor)
+    out << " (the beam's series stop at " << format_number(kBeamToleranceFloor)
+        << "; truncation_bound is its estimate at the smallest distance)";
+  out << ", converged=" << (p.converged ? "yes" : "NO") << "\n";
   std::size_t unresolved = 0;
   for (std::size_t i = 0; i < p.exact.size(); ++i) unresolved += !p.significant(i);
   out << "# below_error samples: " << unresolved << " of " << p.exact.size() << "\n";

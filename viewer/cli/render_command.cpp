@@ -223,6 +223,7 @@ SYNOPSIS
                         --radius R|inf [--eta E] [--tolerance T] [--exposure EV]
                         [--log-distance] [--planar] [--backend cpu|opencl]
                         [--precision double|float] [--device N]
+                        [--source point|beam] [--boundary extrapolated|robin]
                         [--width W --height H] --out PREFIX
 
 DESCRIPTION
@@ -230,14 +231,17 @@ DESCRIPTION
     panel), PREFIX.csv (distance, and per channel exact, its error bound and status,
     dipole, planar dipole; every parameter and unit in the header) and PREFIX.json (the
     parameters and the command that regenerates all three). The window's "Export figure"
-    button writes the same three files and records this command.
+    button writes the same three files and records this command. --source and
+    --boundary choose the exact curve's model as for `profile` (the default,
+    point/extrapolated, is the paper's); the window's choice is recorded in the command.
 )";
 
 int run_export(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded("export", err, [&] {
     const Arguments a(args,
                       {"material", "sigma-s", "sigma-a", "eta", "radius", "tolerance",
-                       "exposure", "backend", "precision", "device", "out", "width", "height"},
+                       "exposure", "backend", "precision", "device", "out", "width", "height",
+                       "source", "boundary"},
                       {"help", "log-distance", "planar"});
     if (a.has("help")) {
       out << kExportHelp;
@@ -280,6 +284,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     require_in_range("exposure", p.exposure, -8, 8, "stops");
     p.log_distance = a.has("log-distance");
     p.show_planar = a.has("planar");
+    p.model = resolve_model(a);
     const std::string backend = a.text("backend").value_or("cpu");
     const std::string precision = a.text("precision").value_or("double");
     if (backend != "cpu" && backend != "opencl")
