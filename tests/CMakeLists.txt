@@ -10,13 +10,13 @@ add_executable(sss-tests
   core/test_sphere_checks.cpp
   core/test_series_bound.cpp
   core/test_sphere_reference.cpp
+  core/sphere/test_model_reference.cpp
+  core/sphere/test_sphere_models.cpp
   core/test_kelvin_closed_form.cpp
   core/test_domain_grid.cpp
   core/test_extended_reference.cpp
   core/test_curvature_study.cpp
   core/test_monte_carlo.cpp
-  core/sphere/test_model_reference.cpp
-  core/sphere/test_sphere_models.cpp
   core/lighting/test_distant_light.cpp
   core/lighting/test_penner_lut.cpp
   viewer/test_profile_command.cpp

@@ -29,6 +29,7 @@ add_library(sss_viewer STATIC
   app/figures/terminator_figure.cpp
   app/figures/lit_spheres_figure.cpp
   app/figures/preintegrated_lut_figure.cpp
+  app/figures/model_scoreboard_figure.cpp
   app/figure_launch.cpp
   app/mc_accumulator.cpp
 )

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "app/figure_launch.h"
@@ -267,7 +268,7 @@ TEST_CASE("mc: CSV with the totals, and errors that name the option", "[cli][mc]
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Catch::Contains("# total diffuse reflectance (fraction of incident power) = ") &&
                         Catch::Contains("# absorbed fraction = ") &&
-                        Catch::Contains("\ndistance_mm,mc,mc_stderr,exact,dipole\n1,") &&
+                        Catch::Contains("\ndistance_mm,mc,mc_stderr,exact,dipole,model\n1,") &&
                         !Catch::Contains("nan"));
   // The same seed, the same numbers: reproducible from the command line.
   const Run again = run({"mc", "--sigma-s", "1", "--sigma-a", "0.01", "--radius", "10", "--photons",
@@ -287,4 +288,67 @@ TEST_CASE("mc: CSV with the totals, and errors that name the option", "[cli][mc]
              "--distances", "3,2"});
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Catch::Contains("distances = 2 mm"));
+}
+
+TEST_CASE("figure model-scoreboard: every case, light and model, and its own README section",
+          "[figure][cli][mc][slow]") {
+  // Few photons, so every ring with photons counts (--max-rel-stderr 1): the shape of the
+  // scoreboard, not its numbers.
+  std::filesystem::create_directories(kDir);
+  const std::string readme = kDir + "/scoreboard-readme.md";
+  std::ofstream(readme) << "top\n<!-- figures:begin -->\nkeep figures\n<!-- figures:end -->\n"
+                           "middle\n<!-- model-scoreboard:begin -->\nold table\n"
+                           "<!-- model-scoreboard:end -->\nbottom\n";
+  const Run r = run({"figure", "model-scoreboard", "--out", kDir, "--photons", "2000",
+                     "--max-rel-stderr", "1", "--width", "800", "--height", "400", "--readme", readme});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  check_files("model-scoreboard", 800, 400);
+  CHECK_THAT(r.err, Catch::Contains("[29/29] Potato_r_R20, distant") && Catch::Contains(" s in all"));
+  const auto rows = csv_rows(kDir + "/model-scoreboard.csv");
+  REQUIRE(rows.size() == 1 + 29 * 5);  // 15 cases × 2 lights, less the half-space's distant light
+  const auto& header = rows[0];
+  for (const char* name : {"case", "material", "channel", "radius_mm", "light", "model", "rings",
+                           "mean_abs_dev", "worst_abs_dev", "mc_median_rel_stderr"})
+    column(header, name);
+  std::set<std::string> keys;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    keys.insert(row[column(header, "case")] + " " + row[column(header, "light")] + " " +
+                row[column(header, "model")]);
+    INFO(row[0] << " " << row[4] << " " << row[5]);
+    CHECK(std::stoi(row[column(header, "rings")]) > 0);
+    const double mean = std::stod(row[column(header, "mean_abs_dev")]);
+    const double worst = std::stod(row[column(header, "worst_abs_dev")]);
+    const double noise = std::stod(row[column(header, "mc_median_rel_stderr")]);
+    CHECK(std::isfinite(mean));
+    CHECK(std::isfinite(worst));
+    CHECK(worst >= mean);
+    CHECK((std::isfinite(noise) && noise > 0));
+  }
+  const std::vector<std::string> cases = {
+      "paper_R5", "paper_R10", "paper_R20", "paper_R50", "paper_halfspace", "Skin1_r_R10",
+      "Skin1_r_R20", "Skin1_g_R10", "Skin1_g_R20", "Skin1_b_R10", "Skin1_b_R20", "Marble_r_R10",
+      "Marble_r_R20", "Potato_r_R10", "Potato_r_R20"};
+  for (const std::string& c : cases)
+    for (const char* light : {"pencil", "distant"})
+      for (const char* model : {"point/extrapolated", "point/robin", "beam/extrapolated",
+                                "beam/robin", "dipole"}) {
+        if (c == "paper_halfspace" && std::string(light) == "distant") continue;
+        INFO(c << " " << light << " " << model);
+        CHECK(keys.count(c + " " + light + " " + model));
+      }
+  CHECK(keys.size() == 29 * 5);
+  const std::string json = read_file(kDir + "/model-scoreboard.json");
+  CHECK_THAT(json, Catch::Contains("\"photons\": 2000") && Catch::Contains("\"seed\": 1") &&
+                       Catch::Contains("--max-rel-stderr 1"));
+  // Only the marked section changes, and it holds the table and the goal.
+  const std::string text = read_file(readme);
+  CHECK(text.rfind("top\n<!-- figures:begin -->\nkeep figures\n<!-- figures:end -->\nmiddle\n"
+                   "<!-- model-scoreboard:begin -->\n", 0) == 0);
+  const std::string tail = "<!-- model-scoreboard:end -->\nbottom\n";
+  CHECK((text.size() > tail.size() && text.substr(text.size() - tail.size()) == tail));
+  CHECK_THAT(text, !Catch::Contains("old table") && Catch::Contains("| paper, R₀ = 10 mm | pencil |") &&
+                       Catch::Contains("**Goal**") && Catch::Contains("model-scoreboard.png") &&
+                       Catch::Contains("Regenerate: `sss-explorer figure model-scoreboard"));
 }

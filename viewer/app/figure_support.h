@@ -24,5 +24,6 @@ float srgb_encode(double linear);
 Figure terminator_figure(const FigureRequest& request);
 Figure lit_spheres_figure(const FigureRequest& request);
 Figure preintegrated_lut_figure(const FigureRequest& request);
+Figure model_scoreboard_figure(const FigureRequest& request);
 
 }  // namespace sss

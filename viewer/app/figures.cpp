@@ -544,7 +544,8 @@ const std::vector<std::string>& figure_names() {
   static const std::vector<std::string> names = {"paper-profiles", "paper-spheres",
                                                  "curvature-map",  "radius-threshold",
                                                  "mc-validation",  "terminator",
-                                                 "lit-spheres",    "preintegrated-lut"};
+                                                 "lit-spheres",    "preintegrated-lut",
+                                                 "model-scoreboard"};
   return names;
 }
 
@@ -559,6 +560,7 @@ Figure make_figure(const FigureRequest& r) {
   if (r.name == "terminator") return terminator_figure(r);
   if (r.name == "lit-spheres") return lit_spheres_figure(r);
   if (r.name == "preintegrated-lut") return preintegrated_lut_figure(r);
+  if (r.name == "model-scoreboard") return model_scoreboard_figure(r);
   throw std::invalid_argument("unknown figure '" + r.name + "'");
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -28,10 +29,14 @@ struct FigureRequest {
   // radius-threshold: the distance and the difference that counts as "not good enough".
   double distance_mm = 2;
   double fraction = 0.05;
-  // mc-validation: photons per case (and channel), and the seed.
+  // mc-validation, terminator, model-scoreboard: photons per case (and channel), the seed.
   std::uint64_t mc_photons = 1'000'000;
   std::uint64_t seed = 1;
+  // model-scoreboard: rings count where the simulation's relative standard error is below this.
+  double max_rel_stderr = 0.05;
   int width = 1400, height = 900;
+  // Progress of the long figures (model-scoreboard), or nullptr for none.
+  std::ostream* log = nullptr;
 };
 
 struct Figure {
@@ -39,6 +44,9 @@ struct Figure {
   std::string csv;              // the data, '#' lines with the parameters first
   std::string parameters_json;  // a JSON object of the parameters
   std::string findings;         // Markdown: what the figure shows, with measured numbers
+  // Non-empty: the README section of its own (<!-- NAME:begin/end -->) that --readme
+  // rewrites with it, instead of giving it a place in the figures section.
+  std::string readme_section;
 };
 
 const std::vector<std::string>& figure_names();

@@ -60,6 +60,15 @@ FIGURES
     preintegrated-lut Penner's pre-integrated skin table for Skin1 from the exact kernel,
                       the dipole on the sphere and Penner's ring integral, and each
                       approximation's difference from the first (see also `lut`)
+    model-scoreboard  which exact sphere model: the four source/boundary combinations
+                      (point or beam source, extrapolated or Robin boundary) and the
+                      dipole against photon transport, mean and worst abs(model/MC - 1)
+                      over the rings, pencil beam (s >= 1 mm) and distant light, for the
+                      paper's medium at R0 = 5, 10, 20, 50 mm and the half-space, Skin1
+                      RGB, Marble red and Potato red at 10 and 20 mm; rings count where
+                      the simulation's relative standard error is below F. Minutes.
+                      options: --photons N (default 1e6 per case and light) --seed K
+                               --max-rel-stderr F (default 0.05)
     all               every figure above, with its defaults and the options that apply
 
     Every figure writes DIR/NAME.png, DIR/NAME.csv (its data; '#' lines give the
@@ -67,7 +76,9 @@ FIGURES
     the command that regenerates it). "Dipole" is the dipole on the sphere, as in the
     explorer. --width W --height H set the image size (default 1400 x 900). With
     --readme FILE the figures, one sentence each, their findings and commands replace
-    the text between <!-- figures:begin --> and <!-- figures:end --> in FILE.
+    the text between <!-- figures:begin --> and <!-- figures:end --> in FILE;
+    model-scoreboard's table goes between <!-- model-scoreboard:begin --> and
+    <!-- model-scoreboard:end --> instead (the figures section only points to it).
 )";
 
 namespace {
@@ -81,6 +92,7 @@ const std::map<std::string, std::set<std::string>> kFigureOptions = {
     {"terminator", {"sigma-s", "sigma-a", "eta", "photons", "seed"}},
     {"lit-spheres", {"radius", "exposure"}},
     {"preintegrated-lut", {}},
+    {"model-scoreboard", {"photons", "seed", "max-rel-stderr"}},
 };
 
 const std::map<std::string, std::string> kWhatItShows = {
@@ -111,6 +123,10 @@ const std::map<std::string, std::string> kWhatItShows = {
      "Penner's pre-integrated skin table for Skin1 (N·L against curvature) made from the exact "
      "sphere kernel, from the dipole on the sphere and by Penner's ring integral, and how far "
      "the last two are from the first."},
+    {"model-scoreboard",
+     "Which exact sphere model to trust: the point or beam source with the extrapolated or "
+     "Robin boundary, and the dipole, each against photon transport ring by ring, under a "
+     "pencil beam and a distant light, for the paper's medium, Skin1, Marble and Potato."},
 };
 
 std::string figure_list() {
@@ -136,7 +152,7 @@ FigureRequest request_for(const std::string& name, const Arguments& a, bool all)
   if (!all)
     for (const char* option : {"sigma-s", "sigma-a", "eta", "radii", "max-distance",
                                       "materials", "radius", "exposure", "material", "distance",
-                                      "fraction", "photons", "seed"})
+                                      "fraction", "photons", "seed", "max-rel-stderr"})
       if (a.has(option) && !kFigureOptions.at(name).count(option))
         throw UsageError(std::string("--") + option + " does not apply to " + name);
   FigureRequest r;
@@ -206,7 +222,7 @@ FigureRequest request_for(const std::string& name, const Arguments& a, bool all)
   } else if (name == "radius-threshold") {
     r.distance_mm = a.number("distance").value_or(2);
     r.fraction = a.number("fraction").value_or(0.05);
-  } else {  // mc-validation, terminator
+  } else {  // mc-validation, terminator, model-scoreboard
     if (name == "terminator") paper_medium();
     const double photons = a.number("photons").value_or(1e6);
     if (!(photons >= 1e3 && photons <= 1e9 && photons == std::floor(photons)))
@@ -215,6 +231,10 @@ FigureRequest request_for(const std::string& name, const Arguments& a, bool all)
     const long long seed = a.integer("seed").value_or(1);
     if (seed < 0) throw ParameterError("seed", double(seed), "[0, 2^63)", "");
     r.seed = std::uint64_t(seed);
+    if (name == "model-scoreboard") {
+      r.max_rel_stderr = a.number("max-rel-stderr").value_or(0.05);
+      require_in_range("max-rel-stderr", r.max_rel_stderr, 1e-4, 1, "");
+    }
   }
   return r;
 }
@@ -251,7 +271,7 @@ int run_figure(const std::vector<std::string>& args, std::ostream& out, std::ost
     const Arguments a(std::vector<std::string>(args.begin() + 1, args.end()),
                       {"out", "width", "height", "sigma-s", "sigma-a", "eta", "radii",
                        "max-distance", "materials", "radius", "exposure", "material", "distance",
-                       "fraction", "readme", "photons", "seed"},
+                       "fraction", "readme", "photons", "seed", "max-rel-stderr"},
                       {"help"});
     if (a.has("help")) {
       out << kFigureHelp;
@@ -265,7 +285,10 @@ int run_figure(const std::vector<std::string>& args, std::ostream& out, std::ost
     for (const std::string& n : names) requests.push_back(request_for(n, a, all));
     std::filesystem::create_directories(*dir);
     std::ostringstream section;
-    for (const FigureRequest& r : requests) {
+    bool figures_section = false;
+    std::vector<std::pair<std::string, std::string>> own_sections;  // (name, body)
+    for (FigureRequest& r : requests) {
+      r.log = &err;
       const Figure f = make_figure(r);
       const std::string base = *dir + "/" + r.name;
       if (!write_png(base + ".png", f.image.width, f.image.height, f.image.rgba))
@@ -281,18 +304,33 @@ int run_figure(const std::vector<std::string>& args, std::ostream& out, std::ost
           << "\n}\n";
       err << "sss-explorer figure: wrote " << base << ".png, .csv, .json\n";
       out << "## " << r.name << "\n\n" << f.findings << "\n";
-      section << "### " << r.name << "\n\n" << kWhatItShows.at(r.name) << "\n\n![" << r.name
-              << "](" << "FIGURE_DIR/" << r.name << ".png)\n\n" << f.findings << "\nRegenerate: `"
-              << command << "`\n\n";
+      const std::string image = "![" + r.name + "](FIGURE_DIR/" + r.name + ".png)\n\n";
+      if (!f.readme_section.empty()) {
+        // A section of its own; the figures section (`figure all`) points to it.
+        own_sections.push_back({f.readme_section, kWhatItShows.at(r.name) + "\n\n" + image +
+                                                      f.findings + "\nRegenerate: `" + command +
+                                                      "`\n"});
+        section << "### " << r.name << "\n\n" << kWhatItShows.at(r.name)
+                << " Its table and image are in the README's `" << f.readme_section
+                << "` section below.\n\nRegenerate: `" << command << "`\n\n";
+        continue;
+      }
+      figures_section = true;
+      section << "### " << r.name << "\n\n" << kWhatItShows.at(r.name) << "\n\n" << image
+              << f.findings << "\nRegenerate: `" << command << "`\n\n";
     }
     if (const auto readme = a.text("readme")) {
       // Image paths relative to the README's folder.
       const auto base = std::filesystem::absolute(*readme).parent_path();
       const std::string relative = std::filesystem::relative(std::filesystem::absolute(*dir), base).string();
-      std::string body = section.str();
-      for (std::size_t at; (at = body.find("FIGURE_DIR")) != std::string::npos;)
-        body.replace(at, 10, relative);
-      rewrite_readme_section(*readme, "figures", body);
+      auto with_paths = [&](std::string body) {
+        for (std::size_t at; (at = body.find("FIGURE_DIR")) != std::string::npos;)
+          body.replace(at, 10, relative);
+        return body;
+      };
+      if (figures_section) rewrite_readme_section(*readme, "figures", with_paths(section.str()));
+      for (const auto& [section_name, body] : own_sections)
+        rewrite_readme_section(*readme, section_name, with_paths(body));
     }
     return 0;
   });
