@@ -279,7 +279,7 @@ const std::vector<std::string> kLit = {"--sigma-s", "1", "--sigma-a", "0.01", "-
 
 }  // namespace
 
-TEST_CASE("--source and --boundary: bad values are refused for profile, lit and mc",
+TEST_CASE("The model options: bad --source and --boundary values are refused for profile, lit and mc",
           "[cli][profile][model][errors]") {
   const std::vector<std::pair<std::string, std::vector<std::string>>> commands = {
       {"profile", with(kGood, {"--distances", "1"})}, {"lit", kLit}, {"mc", kMc}};
@@ -303,7 +303,7 @@ TEST_CASE("--source and --boundary: bad values are refused for profile, lit and 
   }
 }
 
-TEST_CASE("--source and --boundary: the default output is the paper's, unchanged",
+TEST_CASE("The model options: the default output is the paper's, unchanged",
           "[cli][profile][model]") {
   const std::vector<std::string> explicit_model = {"--source", "point", "--boundary",
                                                    "extrapolated"};
@@ -344,7 +344,7 @@ TEST_CASE("--source and --boundary: the default output is the paper's, unchanged
   }
 }
 
-TEST_CASE("--source beam --boundary robin: the # model: line and the chosen exact column",
+TEST_CASE("The model options: beam/robin prints the # model: line and the chosen exact column",
           "[cli][profile][model]") {
   const SphereModel beam_robin{SourceModel::beam, BoundaryModel::robin};
   const std::string line =
