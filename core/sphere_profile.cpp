@@ -180,7 +180,7 @@ void fill_beams(const ProfileOptions& options, SeriesSummer& summer,
   parallel_for(n, [&](std::size_t i) {
     for (std::size_t ch = 0; ch < profiles.size(); ++ch)
       free[ch][i] = beam_free_term(profiles[ch].quantities, radius, boundary, split.points[i],
-                                   kQuadratureTolerance);
+                                   std::max(0.1 * tolerance, kQuadratureTolerance));
   }, options.cancel);
   for (std::size_t ch = 0; ch < profiles.size(); ++ch) {
     Profile& p = profiles[ch];

@@ -29,8 +29,10 @@ struct ProfileOptions {
 };
 
 // The beam's series are truncated at max(tolerance, kBeamToleranceFloor) of the free term
-// one transport length from entry: its robin series' tail falls only like M^{−2.5}.
-constexpr double kBeamToleranceFloor = 1e-10;
+// one transport length from entry: the robin beam's rest falls only like m^{−4} (its tail
+// like M^{−3.5}), so each decade of accuracy costs twice the orders; 1e-8 keeps the
+// profile two decades inside issue #12's 1e-6.
+constexpr double kBeamToleranceFloor = 1e-8;
 
 struct Profile {
   MediumQuantities quantities;

@@ -61,12 +61,12 @@ double free_kernel(const MediumQuantities& q, BoundaryModel boundary, const Free
 // Panel edges on [0, end] graded geometrically from `first` towards 0 (and towards 2R0
 // when the interval reaches it), uniform of width `width` in between.
 std::vector<double> graded_edges(double end, double r0, double first_near, double first_far,
-                                 double width) {
+                                 double width, double ratio = 2) {
   std::vector<double> e{0.0, end};
-  for (double x = first_near; x < std::min(end, r0); x *= 2) e.push_back(x);
+  for (double x = first_near; x < std::min(end, r0); x *= ratio) e.push_back(x);
   for (double x = width; x < end; x += width) e.push_back(x);
   if (end >= 2 * r0) {
-    for (double x = first_far; x < r0; x *= 2) e.push_back(2 * r0 - x);
+    for (double x = first_far; x < r0; x *= ratio) e.push_back(2 * r0 - x);
   }
   if (r0 < end) e.push_back(r0);
   std::sort(e.begin(), e.end());
@@ -285,9 +285,11 @@ FreeTermValue beam_free_term(const MediumQuantities& q, double radius_mm,
   // The integrand peaks where the source passes the surface point: on the scale of the
   // chord from the entry point near t = 0, of the chord from the far pole near t = 2R0.
   const double near = 2 * r0 * std::sqrt(p.sin2_half), far = 2 * r0 * std::sqrt(p.cos2_half);
-  const std::vector<double> edges = graded_edges(end, r0, std::max(near / 16, 1e-12 * r0),
-                                                 std::max(far / 16, 1e-12 * r0),
-                                                 std::min(2 / st, 0.5 * r0));
+  // Panels growing fourfold from a quarter of the chord: the adaptive rule refines where
+  // that is too coarse, and few panels start where it is not.
+  const std::vector<double> edges = graded_edges(end, r0, std::max(near / 4, 1e-12 * r0),
+                                                 std::max(far / 4, 1e-12 * r0),
+                                                 std::min(4 / st, 0.5 * r0), 4);
   auto integrand = [&](double t) {
     return st * std::exp(-st * t) * free_kernel(q, boundary, free_geometry(r0, t, p));
   };
