@@ -511,6 +511,73 @@ std::string lit_table(int runs) {
   return md.str();
 }
 
+// Issue #12's source × boundary combinations: the whole `profile` computation per radius,
+// beside the paper's model in the same process, and the lit sphere's beam.
+std::string model_table(int runs) {
+  const sss::Medium medium{1.0, 0.01, 1.3};
+  std::ostringstream md;
+  md << "Each source × boundary combination of the exact sphere (issue #12): σs' = 1, σa = 0.01, "
+        "η = 1.3; 1024 samples uniform in (0, min(πR0, 100 mm)), s = 0 left out (the beam "
+        "diverges there); the whole `sphere_profile` call (coefficients, depth integrals, sums) "
+        "on all hardware threads, median of " << runs << " runs (3 where one takes seconds); "
+        "*× paper* is the ratio to point/extrapolated at the same radius, measured in the same "
+        "process. *error/value*: the largest error estimate relative to the value at s ≥ 0.5 mm, where the value is at least 1e-3 of its value at 0.5 mm.\n\n"
+        "| model | R0 (mm) | terms | median (ms) | × paper | error/value |\n"
+        "|---|---:|---:|---:|---:|---:|\n";
+  char line[256];
+  for (double radius : {10.0, 100.0, 1000.0}) {
+    const double top = std::min(M_PI * radius, 100.0);
+    std::vector<double> s(1024);
+    for (std::size_t i = 0; i < s.size(); ++i) s[i] = top * (i + 1.0) / (s.size() + 1.0);
+    double paper_ms = 0;
+    for (const sss::SphereModel& model : sss::all_sphere_models()) {
+      sss::ProfileOptions o;
+      o.model = model;
+      o.dipoles = false;
+      sss::Profile p;
+      const auto start = Clock::now();
+      p = sss::sphere_profile(medium, radius, s, o);
+      const double first = std::chrono::duration<double>(Clock::now() - start).count();
+      const int n = first > 0.5 ? 3 : runs;
+      const double ms = 1e3 * median_seconds(n, [&] { p = sss::sphere_profile(medium, radius, s, o); });
+      if (model == sss::SphereModel{}) paper_ms = ms;
+      // The contract's region: s ≥ 0.5 mm where the value is ≥ 1e-3 of its value there.
+      double worst = 0, at_half = 0;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s[i] < 0.5) continue;
+        if (at_half == 0) at_half = p.exact[i];
+        if (p.exact[i] >= 1e-3 * at_half) worst = std::max(worst, p.exact_error[i] / p.exact[i]);
+      }
+      std::snprintf(line, sizeof line, "| %s | %g | %zu | %.2f | %.1f | %.1e |\n",
+                    sss::model_label(model).c_str(), radius, p.terms, ms, ms / paper_ms, worst);
+      md << line;
+    }
+  }
+  md << "\nUnder the distant light (`lit`, 46 angles, one channel, tolerance 1e-7; the beam's "
+        "series is cut at an estimated 1e-5 of the peak):\n\n"
+        "| model | R0 (mm) | terms | median (ms) | × paper | max error estimate / peak |\n"
+        "|---|---:|---:|---:|---:|---:|\n";
+  std::vector<double> angles(46);
+  for (std::size_t i = 0; i < angles.size(); ++i) angles[i] = 4.0 * i;
+  for (double radius : {10.0, 50.0}) {
+    double paper_ms = 0;
+    for (const sss::SphereModel& model : sss::all_sphere_models()) {
+      sss::LitOptions o;
+      o.model = model;
+      sss::LitProfile p;
+      const double ms =
+          1e3 * median_seconds(3, [&] { p = sss::lit_profile(medium, radius, angles, o); });
+      if (model == sss::SphereModel{}) paper_ms = ms;
+      double worst = 0;
+      for (double e : p.exact_error) worst = std::max(worst, e / p.peak);
+      std::snprintf(line, sizeof line, "| %s | %g | %zu | %.0f | %.1f | %.1e |\n",
+                    sss::model_label(model).c_str(), radius, p.terms, ms, ms / paper_ms, worst);
+      md << line;
+    }
+  }
+  return md.str();
+}
+
 // lit against tests/data/lit_reference.csv, column by column, under issue #11's contract.
 std::string lit_accuracy_table() {
   const auto cases = sss::test::load_lit_reference(sss::test::default_lit_reference_path());
@@ -594,6 +661,7 @@ int main(int argc, char** argv) {
   const std::string latency_md = latency_table(std::max(5, runs / 2));
   const std::string mc_md = mc_table(runs);
   const std::string lit_md = lit_table(std::max(5, runs / 3));
+  const std::string model_md = model_table(std::max(5, runs / 3));
   std::string lit_accuracy;
   try {
     lit_accuracy = lit_accuracy_table();
@@ -614,6 +682,8 @@ int main(int argc, char** argv) {
   std::fputs(lit_md.c_str(), stdout);
   std::fputs("\n", stdout);
   std::fputs(lit_accuracy.c_str(), stdout);
+  std::fputs("\n", stdout);
+  std::fputs(model_md.c_str(), stdout);
   if (!readme.empty()) {
     std::ifstream in(readme);
     std::stringstream all;
@@ -625,7 +695,8 @@ int main(int argc, char** argv) {
         !sss::replace_readme_section(text, "ui-latency", latency_md) ||
         !sss::replace_readme_section(text, "mc-bench", mc_md) ||
         !sss::replace_readme_section(text, "lit-bench", lit_md) ||
-        !sss::replace_readme_section(text, "lit-accuracy", lit_accuracy)) {
+        !sss::replace_readme_section(text, "lit-accuracy", lit_accuracy) ||
+        !sss::replace_readme_section(text, "model-bench", model_md)) {
       std::fprintf(stderr, "sss-bench: section markers not found in %s\n", readme.c_str());
       return 1;
     }
