@@ -11,7 +11,7 @@
 //
 // h(μ) = μ Ft(η, μ), f_m the boundary's total factor (sphere/model_series.h). No free term
 // is needed: the light spreads the sources over the whole lit side, so the terms fall like
-// m^{−3.5} or faster. Q_m by composite Gauss–Legendre: in β on panels of at most 6 rad of
+// m^{−3.5} or faster. Q_m by composite Gauss–Legendre: in β on panels of at most 12 rad of
 // P_m's phase, in t on panels graded towards both ends of the chord on the scale R0/M.
 // The truncation error is estimated (not bounded) from the last orders' envelope.
 #pragma once
