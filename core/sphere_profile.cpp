@@ -102,9 +102,7 @@ void fill_spheres(const ProfileOptions& options, SeriesSummer& summer,
   const bool robin = options.model.boundary == BoundaryModel::robin;
   // The paper's free term and coefficients, or the robin boundary's (sphere/model_series.h).
   auto free_term = [&](std::size_t ch, const SurfacePoint& sp) {
-    const MediumQuantities& q = profiles[ch].quantities;
-    return robin ? point_free_term(q, radius, radius - q.z0_mm, BoundaryModel::robin, sp)
-                 : free_space_term(q, geometry[ch], sp);
+    return point_free_term(profiles[ch].quantities, geometry[ch], options.model.boundary, sp);
   };
   for (Profile& p : profiles) {
     geometry.push_back(sphere_geometry(p.quantities, radius));

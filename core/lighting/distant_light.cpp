@@ -656,20 +656,17 @@ std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double
       LitProfile& p = out[ch];
       const MediumQuantities& q = p.quantities;
       const double scale = q.albedo * radius_mm * radius_mm;
-      const QuadratureValue free = integrate_kernel(nodes, [&](const SurfacePoint& sp) {
-        return kInv4Pi * (options.model.boundary == BoundaryModel::robin
-                              ? point_free_term(q, radius_mm, radius_mm - q.z0_mm,
-                                                BoundaryModel::robin, sp)
-                              : free_space_term(q, geometry[ch], sp));
-      });
+      if (!beam) {  // the beam's series is whole: no free term (lighting/lit_beam.h)
+        const QuadratureValue free = integrate_kernel(nodes, [&](const SurfacePoint& sp) {
+          return kInv4Pi * point_free_term(q, geometry[ch], options.model.boundary, sp);
+        });
+        p.exact[i] += scale * free.value;
+        p.exact_error[i] += scale * free.error;
+      }
       const QuadratureValue dip = integrate_kernel(
           nodes, [&](const SurfacePoint& sp) { return sphere_dipole(q, radius_mm, sp); });
       const QuadratureValue chord = integrate_kernel(
           nodes, [&](const SurfacePoint& sp) { return chord_dipole(q, radius_mm, sp); });
-      if (!beam) {
-        p.exact[i] += scale * free.value;
-        p.exact_error[i] += scale * free.error;
-      }
       p.exact_error[i] += 16 * kEps * std::fabs(p.exact[i]);
       p.dipole[i] = scale * dip.value;
       p.chord_dipole[i] = scale * chord.value;

@@ -171,9 +171,10 @@ SeriesCoefficients robin_point_coefficients(const MediumQuantities& q, double ra
   return out;
 }
 
-double point_free_term(const MediumQuantities& q, double radius_mm, double source_height_mm,
+double point_free_term(const MediumQuantities& q, const SphereGeometry& g,
                        BoundaryModel boundary, const SurfacePoint& p) {
-  return free_kernel(q, boundary, free_geometry(radius_mm, radius_mm - source_height_mm, p));
+  if (boundary == BoundaryModel::extrapolated) return free_space_term(q, g, p);
+  return free_kernel(q, boundary, free_geometry(g.radius_mm, q.z0_mm, p));
 }
 
 // Eight nodes side by side in GCC's vector type: their recurrences are independent, so the

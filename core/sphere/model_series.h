@@ -42,9 +42,9 @@ SeriesCoefficients robin_point_coefficients(const MediumQuantities& q, double ra
                                             double tolerance_abs, std::size_t max_terms,
                                             const std::atomic<bool>* cancel = nullptr);
 
-// The free term of a point source at signed height r' on the axis (|r'| < R0), in the
-// units of the series (4π J): extrapolated the flux, robin 2 e^{−kd}/(zb d).
-double point_free_term(const MediumQuantities& q, double radius_mm, double source_height_mm,
+// The free term of the point source at r' = R0 − z0, in the units of the series (4π J):
+// extrapolated the flux, free_space_term (sphere_series.h); robin 2 e^{−kd}/(zb d).
+double point_free_term(const MediumQuantities& q, const SphereGeometry& g,
                        BoundaryModel boundary, const SurfacePoint& p);
 
 // Sources at radii r_j < R0 (depth_j = R0 − r_j, kept without cancellation), weights w_j
