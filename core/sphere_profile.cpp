@@ -63,8 +63,12 @@ void fill_half_space(const SphereModel& model, Profile& p) {
     p.exact[i] = v.value;
     p.exact_error[i] = v.error;
   });
-  p.peak = model.source == SourceModel::beam ? INFINITY
-                                             : planar_model(p.quantities, model, 0.0, kQuadratureTolerance).value;
+  if (model.source == SourceModel::beam) {  // diverges at ρ = 0: the largest value computed
+    p.peak = 0;
+    for (double v : p.exact) p.peak = std::max(p.peak, v);
+  } else {
+    p.peak = planar_model(p.quantities, model, 0.0, kQuadratureTolerance).value;
+  }
   p.summed_on = "adaptive quadrature (half-space)";
 }
 
