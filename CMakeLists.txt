@@ -35,3 +35,8 @@ if(SSS_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# The Python module sss_sphere (pybind11), built into build/python.
+if(EXISTS ${PROJECT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
+endif()

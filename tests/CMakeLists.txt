@@ -53,3 +53,8 @@ target_include_directories(sss-opencl-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sss-opencl-tests PRIVATE sss_kernels sss_cli sss_test_support Catch2::Catch2)
 add_test(NAME opencl COMMAND sss-opencl-tests)
 set_tests_properties(opencl PROPERTIES SKIP_RETURN_CODE 77)
+
+# A broken OpenCL driver (a fake ICD that aborts or hangs) must not take any command down.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernels/broken_driver.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/kernels/broken_driver.cmake)
+endif()

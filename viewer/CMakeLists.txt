@@ -43,6 +43,7 @@ target_link_libraries(sss_viewer PUBLIC tinyexr::tinyexr PNG::PNG)  # lut_file.c
 add_library(sss_cli STATIC
   cli/arguments.cpp
   cli/command_support.cpp
+  cli/command_tables.cpp
   cli/main_command.cpp
   cli/profile_command.cpp
   cli/render_command.cpp

@@ -1,0 +1,1 @@
+#include "command_tables.h"
