@@ -13,6 +13,11 @@ option(SSS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(SSS_BUILD_TESTS "Build the Catch2 tests" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+# Position-independent throughout: the static libraries go into the rendering module and
+# the Python module too. No semantic interposition, so that calls within a library stay
+# direct and inlinable, as in an executable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 if(SSS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -24,6 +24,7 @@ add_executable(sss-tests
   core/renderer/test_directional_dipole.cpp
   core/renderer/test_renderer_models.cpp
   viewer/test_profile_command.cpp
+  viewer/test_csv_number.cpp
   viewer/test_renderer_columns.cpp
   viewer/test_lut_command.cpp
   viewer/test_render.cpp
@@ -38,7 +39,7 @@ target_compile_definitions(sss-tests PRIVATE
   SSS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SSS_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
   SSS_EXPLORER_BINARY="$<TARGET_FILE:sss-explorer>")
-target_link_libraries(sss-tests PRIVATE sss_core sss_cli sss_viewer sss_test_support Catch2::Catch2 Boost::boost)
+target_link_libraries(sss-tests PRIVATE sss_core sss_cli_gl sss_viewer sss_test_support Catch2::Catch2 Boost::boost)
 add_dependencies(sss-tests sss-explorer)  # the export menu test runs the real binary
 catch_discover_tests(sss-tests)
 
@@ -58,3 +59,7 @@ set_tests_properties(opencl PROPERTIES SKIP_RETURN_CODE 77)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernels/broken_driver.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/kernels/broken_driver.cmake)
 endif()
+
+# The binary's start: no GL for the commands that only compute; the GL module on demand.
+add_test(NAME cli.fast_start
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/fast_start_test.sh $<TARGET_FILE:sss-explorer>)

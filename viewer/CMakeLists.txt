@@ -1,14 +1,22 @@
-# The application: command line, GL renderers, the headless OSMesa path.
+# The application, in two parts so that the commands that only compute start fast:
+# - sss_cli and the sss-explorer binary: the command line and the commands that do not
+#   render (profile, lit, mc, lut, sweep, devices, help); no GL, OSMesa, GLFW or ImGui;
+# - sss_viewer and sss_cli_gl: the GL renderers, the window, the headless OSMesa path and
+#   the commands that render (render, screenshot, export, figure, bench, the window), which
+#   the binary loads on demand as the module lib/sss-explorer-gl.so.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(glfw3 3.3 REQUIRED)
 find_package(tinyexr CONFIG REQUIRED)  # Debian libtinyexr-dev: the LUT as OpenEXR
 find_package(PNG REQUIRED)             # libpng: the LUT as 16-bit PNG
 
+# Files the non-rendering commands write: PNG (stb), the LUT as EXR and 16-bit PNG.
+add_library(sss_files STATIC png_file.cpp lut_file.cpp text_quoting.cpp)
+target_include_directories(sss_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sss_files PUBLIC sss_core PkgConfig::STB tinyexr::tinyexr PNG::PNG)
+
 add_library(sss_viewer STATIC
   sphere_table.cpp
-  png_file.cpp
-  lut_file.cpp
   gl/gl_api.cpp
   gl/shader.cpp
   gl/sphere_camera.cpp
@@ -35,10 +43,9 @@ add_library(sss_viewer STATIC
   app/mc_accumulator.cpp
 )
 target_include_directories(sss_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sss_viewer PUBLIC sss_core sss_kernels sss_ui PkgConfig::OSMESA PkgConfig::STB
+target_link_libraries(sss_viewer PUBLIC sss_core sss_kernels sss_ui sss_files PkgConfig::OSMESA
                                          PkgConfig::IMGUI glfw Threads::Threads
                                          sss_test_support)  # the mpmath table, for the bench
-target_link_libraries(sss_viewer PUBLIC tinyexr::tinyexr PNG::PNG)  # lut_file.cpp
 
 add_library(sss_cli STATIC
   cli/arguments.cpp
@@ -46,16 +53,33 @@ add_library(sss_cli STATIC
   cli/command_tables.cpp
   cli/main_command.cpp
   cli/profile_command.cpp
-  cli/render_command.cpp
   cli/sweep_command.cpp
-  cli/bench_command.cpp
-  cli/figure_command.cpp
   cli/mc_command.cpp
   cli/lit_command.cpp
   cli/lut_command.cpp
 )
 target_include_directories(sss_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sss_cli PUBLIC sss_core sss_kernels sss_viewer)
+target_link_libraries(sss_cli PUBLIC sss_core sss_kernels sss_files ${CMAKE_DL_LIBS})
+target_compile_definitions(sss_cli PRIVATE
+  SSS_GL_MODULE_BUILD_PATH="$<TARGET_FILE:sss-explorer-gl>")
+
+add_library(sss_cli_gl STATIC
+  cli/rendering_commands.cpp
+  cli/render_command.cpp
+  cli/bench_command.cpp
+  cli/figure_command.cpp
+)
+target_link_libraries(sss_cli_gl PUBLIC sss_cli sss_viewer)
+
+# The rendering commands as a module the binary loads when one of them runs. Its copies of
+# the static libraries stay private (hidden, --exclude-libs), so loading it is cheap and
+# binds nothing of the binary's.
+add_library(sss-explorer-gl MODULE cli/rendering_module.cpp)
+target_link_libraries(sss-explorer-gl PRIVATE sss_cli_gl)
+target_link_options(sss-explorer-gl PRIVATE -Wl,--exclude-libs,ALL)
+set_target_properties(sss-explorer-gl PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 add_executable(sss-explorer main.cpp)
 target_link_libraries(sss-explorer PRIVATE sss_cli)
+add_dependencies(sss-explorer sss-explorer-gl)  # `render` and the window need the module

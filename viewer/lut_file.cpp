@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/figure_export.h"  // json_string
+#include "text_quoting.h"
 #include "parameter_error.h"
 
 namespace sss {

@@ -26,30 +26,6 @@ std::string coefficient_list(const std::array<double, 3>& v, bool rgb) {
              : format_number(v[0]);
 }
 
-// One shell word: as it is when plain, else in single quotes.
-std::string shell_quote(const std::string& word) {
-  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                              "0123456789-_=.,+/:") == std::string::npos)
-    return word;
-  std::string out = "'";
-  for (char ch : word) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return out + "'";
-}
-
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (char ch : text) {
-    if (ch == '"' || ch == '\\') out += '\\', out += ch;
-    else if (ch == '\n') out += "\\n";
-    else if (static_cast<unsigned char>(ch) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", ch);
-      out += b;
-    } else out += ch;
-  }
-  return out + "\"";
-}
-
 std::string figure_command(const ui::ExplorerParams& p, const std::string& prefix,
                            int window_width, int window_height) {
   const bool preset = p.material >= 0 && p.rgb;  // the preset's values, untouched

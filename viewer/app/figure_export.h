@@ -7,15 +7,12 @@
 #include <vector>
 
 #include "app/explorer_compute.h"
+#include "text_quoting.h"
 
 namespace sss {
 
-// One shell word: as it is when plain, else in single quotes.
-std::string shell_quote(const std::string& word);
 // Coefficients as a command-line value: "a,b,c" for RGB, "a" for one channel.
 std::string coefficient_list(const std::array<double, 3>& values, bool rgb);
-// A JSON string literal, quotes included.
-std::string json_string(const std::string& text);
 
 // `sss-explorer export ...` for these parameters and window size, writing to `prefix`
 // (shell-quoted where needed).

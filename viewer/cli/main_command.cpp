@@ -1,9 +1,13 @@
 #include "commands.h"
 
-#include "app/window_main.h"
 #include "opencl_series.h"
 
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdlib>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -58,47 +62,90 @@ int run_devices(const std::vector<std::string>& args, std::ostream& out, std::os
   return 0;
 }
 
-// No command: the window, or where there is no display, a headless screenshot.
-int run_main_job(std::ostream& out, std::ostream& err) {
-  const char* display = std::getenv("DISPLAY");
-  const char* wayland = std::getenv("WAYLAND_DISPLAY");
-  if ((display && *display) || (wayland && *wayland)) {
-    const int status = run_window(err);
-    if (status != 3) return status;
-  }
-  const std::string path = "sss-explorer-screenshot.png";
-  err << "sss-explorer: no display; rendering the explorer headless instead\n";
-  return run_screenshot({"--material", "Skin1", "--radius", "10", "--width", "1400",
-                         "--height", "880", "--out", path},
-                        out, err);
-}
-
 namespace {
 
-using CommandFunction = int (*)(const std::vector<std::string>&, std::ostream&, std::ostream&);
-
-struct Command {
+// Every command in the order `help` lists them; `rendering` ones are in the GL module.
+struct CommandName {
   const char* name;
-  CommandFunction run;
-  const char* const* help;  // null: no manual page
+  bool rendering;
 };
+constexpr CommandName kCommandNames[] = {
+    {"profile", false}, {"lit", false}, {"render", true}, {"screenshot", true},
+    {"export", true},   {"sweep", false}, {"bench", true}, {"figure", true},
+    {"mc", false},      {"lut", false}, {"devices", false}};
 
-const std::vector<Command>& commands() {
+const std::vector<Command>& computing_commands() {
   static const std::vector<Command> table = {
       {"profile", run_profile, &kProfileHelp}, {"lit", run_lit, &kLitHelp},
-      {"render", run_render, &kRenderHelp},    {"screenshot", run_screenshot, &kScreenshotHelp},
-      {"export", run_export, &kExportHelp},    {"sweep", run_sweep, &kSweepHelp},
-      {"bench", run_bench, &kBenchHelp},       {"figure", run_figure, &kFigureHelp},
-      {"mc", run_mc, &kMcHelp},                {"lut", run_lut, &kLutHelp},
-      {"devices", run_devices, nullptr},
+      {"sweep", run_sweep, &kSweepHelp},       {"mc", run_mc, &kMcHelp},
+      {"lut", run_lut, &kLutHelp},             {"devices", run_devices, nullptr},
   };
   return table;
 }
 
+const std::vector<Command>* g_rendering_commands = nullptr;
+
+// The GL module: $SSS_GL_MODULE, else lib/ beside the binary's bin/, else the build tree's.
+std::string rendering_module_path() {
+  if (const char* path = std::getenv("SSS_GL_MODULE"); path && *path) return path;
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n > 0) {
+    const std::string binary(exe, static_cast<std::size_t>(n));
+    const std::string beside =
+        binary.substr(0, binary.rfind('/')) + "/../lib/sss-explorer-gl.so";
+    if (access(beside.c_str(), R_OK) == 0) return beside;
+  }
+  return SSS_GL_MODULE_BUILD_PATH;
+}
+
+// The rendering commands, loading the module the first time; null with `why`.
+const std::vector<Command>* rendering_command_table(std::string* why) {
+  if (g_rendering_commands) return g_rendering_commands;
+  const std::string path = rendering_module_path();
+  void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!module) {
+    *why = "cannot load the rendering module: " + std::string(dlerror());
+    return nullptr;
+  }
+  using Entry = const std::vector<Command>* (*)();
+  const auto entry = reinterpret_cast<Entry>(dlsym(module, "sss_rendering_commands"));
+  if (!entry) {
+    *why = "the rendering module " + path + " has no sss_rendering_commands";
+    return nullptr;
+  }
+  g_rendering_commands = entry();
+  return g_rendering_commands;
+}
+
+// The command `name` (null when unknown or its module cannot be loaded, with `why`).
+const Command* find_command(const std::string& name, std::string* why) {
+  for (const Command& c : computing_commands())
+    if (name == c.name) return &c;
+  const bool rendering =
+      name == "window" || std::any_of(std::begin(kCommandNames), std::end(kCommandNames),
+                                      [&](const CommandName& c) {
+                                        return c.rendering && name == c.name;
+                                      });
+  if (!rendering) return nullptr;
+  const std::vector<Command>* table = rendering_command_table(why);
+  if (!table) return nullptr;
+  for (const Command& c : *table)
+    if (name == c.name) return &c;
+  *why = "the rendering module lacks the command '" + name + "'";
+  return nullptr;
+}
+
+// The names, or only those with a manual page (every rendering command has one).
 std::string command_names(bool with_help_only) {
   std::string names;
-  for (const Command& c : commands()) {
-    if (with_help_only && !c.help) continue;
+  for (const CommandName& c : kCommandNames) {
+    const bool manual = c.rendering || std::any_of(computing_commands().begin(),
+                                                   computing_commands().end(),
+                                                   [&](const Command& k) {
+                                                     return k.help && k.name == std::string(c.name);
+                                                   });
+    if (with_help_only && !manual) continue;
     names += (names.empty() ? "" : ", ") + std::string(c.name);
   }
   return names;
@@ -106,26 +153,34 @@ std::string command_names(bool with_help_only) {
 
 }  // namespace
 
+void use_rendering_commands(const std::vector<Command>& table) { g_rendering_commands = &table; }
+
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  if (args.empty()) return run_main_job(out, err);
-  const std::string& command = args[0];
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
-  for (const Command& c : commands())
-    if (command == c.name) return c.run(rest, out, err);
+  const std::string command = args.empty() ? "window" : args[0];
+  const std::vector<std::string> rest(args.empty() ? args.begin() : args.begin() + 1, args.end());
+  std::string why;
   if (command == "help" || command == "--help" || command == "-h") {
     if (rest.empty()) {
       out << kMainHelp;
       return 0;
     }
-    for (const Command& c : commands()) {
-      if (rest[0] == c.name && c.help) {
-        out << *c.help;
-        return 0;
-      }
+    const Command* c = rest[0] == "window" ? nullptr : find_command(rest[0], &why);
+    if (c && c->help) {
+      out << *c->help;
+      return 0;
+    }
+    if (!why.empty()) {
+      err << "sss-explorer help " << rest[0] << ": " << why << "\n";
+      return 1;
     }
     err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: "
         << command_names(true) << ")\n";
     return 2;
+  }
+  if (const Command* c = find_command(command, &why)) return c->run(rest, out, err);
+  if (!why.empty()) {
+    err << "sss-explorer " << command << ": " << why << "\n";
+    return 1;
   }
   err << "sss-explorer: unknown command '" << command << "' (commands: " << command_names(false)
       << ", help)\n";
