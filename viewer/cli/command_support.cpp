@@ -1,5 +1,7 @@
 #include "command_support.h"
 
+#include <charconv>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -140,10 +142,16 @@ int write_output(const std::string& command, const std::string& text, std::ostre
   return 1;
 }
 
+void append_csv_number(std::string& text, double v) {
+  char buffer[32];  // the longest shortest form, "-2.2250738585072014e-308", is 24
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  text.append(buffer, r.ptr);
+}
+
 std::string csv_number(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
+  std::string text;
+  append_csv_number(text, v);
+  return text;
 }
 
 std::string option_for(const std::string& parameter) {

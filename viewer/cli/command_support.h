@@ -55,8 +55,11 @@ void write_medium_lines(const ResolvedMedium& r, const MediumQuantities& q, std:
 int write_output(const std::string& command, const std::string& text, std::ostream& out,
                  std::ostream& err);
 
-// A CSV number: the shortest text that reads back as the same double.
+// A CSV number: the shortest text that reads back as the same double (std::to_chars:
+// "0.1", "1e-05", "inf", "nan").
 std::string csv_number(double v);
+// The same, appended to `text` (no allocation per number, for long tables).
+void append_csv_number(std::string& text, double v);
 
 // The option that sets a core parameter, for messages ("sigma_s" -> "--sigma-s").
 std::string option_for(const std::string& parameter);
