@@ -17,6 +17,9 @@ packages=(
   libpng-dev                             # 16-bit PNG writing and reading (lut tables, tests)
   libglfw3-dev libimgui-dev              # the window and its UI (Dear ImGui 1.86)
   fonts-dejavu-core                      # DejaVu Sans for the figures
+  pybind11-dev python3-dev python3-numpy # the Python module sss_sphere
+  python3-pytest                         # its tests
+  python3-scipy                          # the bench's scipy peer (bench/scipy_peer.py)
 )
 
 missing=()
@@ -31,5 +34,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+# Debian's python3, for which the packages above are installed (a python3 of pyenv or conda
+# earlier on PATH would lack them).
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
 cmake --build build -j "$(nproc)"
