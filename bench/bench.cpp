@@ -8,7 +8,8 @@
 //    independent reference.
 // With --readme FILE it rewrites the sections between <!-- NAME:begin --> and
 // <!-- NAME:end --> for NAME = core-bench, core-accuracy, opencl-bench, ui-latency, mc-bench,
-// lit-bench, lit-accuracy.
+// lit-bench, lit-accuracy, model-bench, renderer-bench, process-bench (whole-process
+// timings against the scipy peer, bench/process_bench.cpp; alone with --only process).
 // Speed against error, with the naive baseline, is `sss-explorer bench`.
 #include <algorithm>
 #include <chrono>
@@ -37,6 +38,7 @@
 #include "opencl_mc.h"
 #include "monte_carlo.h"
 #include <thread>
+#include "process_bench.h"
 #include "readme_section.h"
 #include "dipole.h"
 #include "geometry.h"
@@ -667,20 +669,46 @@ std::string lit_accuracy_table() {
   return md.str();
 }
 
+// Replaces each (name, body) section of the README; false, with a message, when a
+// section's markers are missing (then nothing is written).
+bool rewrite_readme(const std::string& readme,
+                    const std::vector<std::pair<std::string, std::string>>& sections) {
+  std::ifstream in(readme);
+  std::stringstream all;
+  all << in.rdbuf();
+  std::string text = all.str();
+  for (const auto& [name, body] : sections) {
+    if (!sss::replace_readme_section(text, name, body)) {
+      std::fprintf(stderr, "sss-bench: section %s's markers not found in %s\n", name.c_str(),
+                   readme.c_str());
+      return false;
+    }
+  }
+  std::ofstream(readme) << text;
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string readme;
   int runs = 21;
+  bool process_only = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--readme") && i + 1 < argc) readme = argv[++i];
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc && !std::strcmp(argv[i + 1], "process"))
+      process_only = true, ++i;
     else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--first-call") && i + 1 < argc) return run_first_call(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: sss-bench [--runs N] [--readme README.md]\n");
+      std::fprintf(stderr, "usage: sss-bench [--runs N] [--only process] [--readme README.md]\n");
       return 2;
     }
   }
+  const std::string process_md =
+      sss::bench::process_table(SSS_EXPLORER_BINARY, SSS_PYTHON, SSS_SCIPY_PEER, runs);
+  std::fputs(process_md.c_str(), stdout);
+  if (process_only) return readme.empty() || rewrite_readme(readme, {{"process-bench", process_md}}) ? 0 : 1;
   const double peak = fma_peak_gflops();
   std::vector<Row> rows;
   for (double radius : {10.0, 100.0, 1000.0, 10000.0})
@@ -740,24 +768,17 @@ int main(int argc, char** argv) {
   std::fputs(model_md.c_str(), stdout);
   std::fputs("\n", stdout);
   std::fputs(renderer_md.c_str(), stdout);
-  if (!readme.empty()) {
-    std::ifstream in(readme);
-    std::stringstream all;
-    all << in.rdbuf();
-    std::string text = all.str();
-    if (!sss::replace_readme_section(text, "core-bench", md.str()) ||
-        !sss::replace_readme_section(text, "core-accuracy", accuracy) ||
-        !sss::replace_readme_section(text, "opencl-bench", opencl_md) ||
-        !sss::replace_readme_section(text, "ui-latency", latency_md) ||
-        !sss::replace_readme_section(text, "mc-bench", mc_md) ||
-        !sss::replace_readme_section(text, "lit-bench", lit_md) ||
-        !sss::replace_readme_section(text, "lit-accuracy", lit_accuracy) ||
-        !sss::replace_readme_section(text, "model-bench", model_md) ||
-        !sss::replace_readme_section(text, "renderer-bench", renderer_md)) {
-      std::fprintf(stderr, "sss-bench: section markers not found in %s\n", readme.c_str());
-      return 1;
-    }
-    std::ofstream(readme) << text;
-  }
-  return 0;
+  if (readme.empty()) return 0;
+  return rewrite_readme(readme, {{"core-bench", md.str()},
+                                 {"core-accuracy", accuracy},
+                                 {"opencl-bench", opencl_md},
+                                 {"ui-latency", latency_md},
+                                 {"mc-bench", mc_md},
+                                 {"lit-bench", lit_md},
+                                 {"lit-accuracy", lit_accuracy},
+                                 {"model-bench", model_md},
+                                 {"renderer-bench", renderer_md},
+                                 {"process-bench", process_md}})
+             ? 0
+             : 1;
 }
