@@ -27,7 +27,23 @@ add_custom_command(
   DEPENDS mc_transport.cl ${PROJECT_SOURCE_DIR}/core/mc_transport.h embed_kernel_source.cmake
   COMMENT "Embedding mc_transport.cl")
 
-add_library(sss_kernels STATIC opencl_series.cpp opencl_mc.cpp ${kernel_cpp} ${mc_kernel_cpp})
+# The enumeration and the probe's line format, shared by the probe and the in-process code:
+# OpenCL only, no core.
+add_library(sss_opencl_enumerate STATIC opencl_enumerate.cpp)
+target_include_directories(sss_opencl_enumerate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sss_opencl_enumerate PUBLIC CL_TARGET_OPENCL_VERSION=120)
+target_link_libraries(sss_opencl_enumerate PUBLIC OpenCL::OpenCL)
+
+# The probe: a child process that enumerates first, so that a driver's abort or hang
+# cannot take the program down (opencl_probe.h).
+add_executable(sss-opencl-probe opencl_probe_main.cpp)
+target_link_libraries(sss-opencl-probe PRIVATE sss_opencl_enumerate)
+
+add_library(sss_kernels STATIC opencl_series.cpp opencl_mc.cpp opencl_probe.cpp ${kernel_cpp}
+                               ${mc_kernel_cpp})
 target_include_directories(sss_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(sss_kernels PUBLIC CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(sss_kernels PUBLIC sss_core OpenCL::OpenCL)
+target_link_libraries(sss_kernels PUBLIC sss_core sss_opencl_enumerate Threads::Threads)
+# The build tree's probe: the last place looked (a Python module runs inside python3).
+target_compile_definitions(sss_kernels PRIVATE
+  SSS_OPENCL_PROBE_BUILD_PATH="$<TARGET_FILE:sss-opencl-probe>")
+add_dependencies(sss_kernels sss-opencl-probe)

@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "legendre_sum.h"
+#include "opencl_probe.h"
 #include "series_job.h"
 
 extern const char* const kSphereSeriesKernelSource;
@@ -39,61 +40,25 @@ void check(cl_int code, const char* what) {
   if (code != CL_SUCCESS) throw ClError(what, code);
 }
 
-std::string device_string(cl_device_id d, cl_device_info what) {
-  std::size_t size = 0;
-  clGetDeviceInfo(d, what, 0, nullptr, &size);
-  std::string s(size, '\0');
-  clGetDeviceInfo(d, what, size, s.data(), nullptr);
-  while (!s.empty() && s.back() == '\0') s.pop_back();
-  return s;
-}
-
-struct Enumerated {
-  std::vector<OpenClDevice> devices;
-  std::vector<cl_device_id> ids;
-  std::string error;
-};
-
-Enumerated enumerate() {
-  Enumerated e;
-  cl_uint n_platforms = 0;
-  if (clGetPlatformIDs(0, nullptr, &n_platforms) != CL_SUCCESS || n_platforms == 0) {
-    e.error = "no OpenCL platform (is an ICD such as pocl-opencl-icd installed?)";
+// The in-process enumeration, only once the probe succeeded; the probe's context failures
+// carried over.
+OpenClEnumeration enumerate() {
+  const OpenClProbe& probe = opencl_probe();
+  OpenClEnumeration e;
+  if (!probe.ok) {
+    e.error = probe.error;
     return e;
   }
-  std::vector<cl_platform_id> platforms(n_platforms);
-  clGetPlatformIDs(n_platforms, platforms.data(), nullptr);
-  for (cl_platform_id p : platforms) {
-    std::size_t size = 0;
-    clGetPlatformInfo(p, CL_PLATFORM_NAME, 0, nullptr, &size);
-    std::string platform_name(size, '\0');
-    clGetPlatformInfo(p, CL_PLATFORM_NAME, size, platform_name.data(), nullptr);
-    while (!platform_name.empty() && platform_name.back() == '\0') platform_name.pop_back();
-    cl_uint n = 0;
-    if (clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, 0, nullptr, &n) != CL_SUCCESS) continue;
-    std::vector<cl_device_id> ids(n);
-    clGetDeviceIDs(p, CL_DEVICE_TYPE_ALL, n, ids.data(), nullptr);
-    for (cl_device_id id : ids) {
-      OpenClDevice d;
-      d.index = static_cast<int>(e.devices.size());
-      d.platform = platform_name;
-      d.name = device_string(id, CL_DEVICE_NAME);
-      d.version = device_string(id, CL_DEVICE_VERSION);
-      cl_device_type type = 0;
-      clGetDeviceInfo(id, CL_DEVICE_TYPE, sizeof type, &type, nullptr);
-      d.type = type & CL_DEVICE_TYPE_GPU ? "gpu" : type & CL_DEVICE_TYPE_CPU ? "cpu" : "other";
-      cl_uint units = 0;
-      clGetDeviceInfo(id, CL_DEVICE_MAX_COMPUTE_UNITS, sizeof units, &units, nullptr);
-      d.compute_units = units;
-      cl_device_fp_config fp64 = 0;
-      clGetDeviceInfo(id, CL_DEVICE_DOUBLE_FP_CONFIG, sizeof fp64, &fp64, nullptr);
-      d.fp64 = fp64 != 0 || device_string(id, CL_DEVICE_EXTENSIONS).find("cl_khr_fp64") !=
-                                std::string::npos;
-      e.devices.push_back(d);
-      e.ids.push_back(id);
-    }
+  e = enumerate_opencl();
+  if (e.devices.size() != probe.devices.size()) {
+    e.error = "OpenCL lists " + std::to_string(e.devices.size()) + " devices in-process but " +
+              std::to_string(probe.devices.size()) + " in the probe";
+    e.devices.clear();
+    e.ids.clear();
+    return e;
   }
-  if (e.devices.empty()) e.error = "OpenCL platforms found but no device";
+  for (std::size_t i = 0; i < e.devices.size(); ++i)
+    e.devices[i].context_error = probe.devices[i].context_error;
   return e;
 }
 
@@ -419,9 +384,9 @@ class OpenClSummer : public SeriesSummer {
 }  // namespace
 
 std::vector<OpenClDevice> opencl_devices(std::string* error) {
-  Enumerated e = enumerate();
-  if (error) *error = e.error;
-  return e.devices;
+  const OpenClProbe& probe = opencl_probe();
+  if (error) *error = probe.error;
+  return probe.devices;
 }
 
 int resolve_opencl_device(int requested, std::string* why) {
@@ -439,7 +404,7 @@ int resolve_opencl_device(int requested, std::string* why) {
 }
 
 void* opencl_device_handle(int index, std::string* why) {
-  const Enumerated e = enumerate();
+  const OpenClEnumeration e = enumerate();
   if (e.devices.empty()) {
     if (why) *why = e.error;
     return nullptr;
@@ -448,6 +413,12 @@ void* opencl_device_handle(int index, std::string* why) {
     if (why)
       *why = "no OpenCL device " + std::to_string(index) + " (there are " +
              std::to_string(e.devices.size()) + "; see `sss-explorer devices`)";
+    return nullptr;
+  }
+  if (!e.devices[index].context_error.empty()) {
+    if (why)
+      *why = "device " + std::to_string(index) + " (" + e.devices[index].name +
+             "): " + e.devices[index].context_error + " in the OpenCL probe";
     return nullptr;
   }
   return e.ids[index];
@@ -480,11 +451,14 @@ std::unique_ptr<SeriesSummer> make_opencl_summer(const OpenClOptions& options,
       return fail(failed->second);
     auto it = map.find(key);
     if (it == map.end()) {
-      const Enumerated e = enumerate();
+      const OpenClEnumeration e = enumerate();
       if (e.devices.empty()) return fail(e.error);
       if (index >= static_cast<int>(e.devices.size()))
         return fail("no OpenCL device " + std::to_string(index) + " (there are " +
                     std::to_string(e.devices.size()) + "; see `sss-explorer devices`)");
+      if (!e.devices[index].context_error.empty())
+        return fail("device " + std::to_string(index) + " (" + e.devices[index].name +
+                    "): " + e.devices[index].context_error + " in the OpenCL probe");
       if (options.precision == "double" && !e.devices[index].fp64)
         return fail("device " + std::to_string(index) + " (" + e.devices[index].name +
                     ") has no fp64 (cl_khr_fp64) for double precision");

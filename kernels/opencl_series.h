@@ -7,18 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "opencl_enumerate.h"
 #include "series_summer.h"
 
 namespace sss {
 
-struct OpenClDevice {
-  int index = 0;  // position in opencl_devices(): platforms in order, then their devices
-  std::string platform, name, version, type;
-  unsigned compute_units = 0;
-  bool fp64 = false;
-};
-
-// Every device of every platform. Empty with `error` set when there is no platform.
+// Every device of every platform, as the OpenCL probe (opencl_probe.h) found them, without
+// touching OpenCL in-process. Empty with `error` set when there is none or the probe failed
+// (its reason: a signal, a time-out, no platform, ...).
 std::vector<OpenClDevice> opencl_devices(std::string* error = nullptr);
 
 struct OpenClOptions {

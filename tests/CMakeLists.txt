@@ -32,6 +32,7 @@ add_executable(sss-tests
   viewer/test_bench_command.cpp
   ui/test_heatmap.cpp
   viewer/test_figure_command.cpp
+  kernels/test_opencl_probe.cpp
 )
 target_include_directories(sss-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-output)
