@@ -355,6 +355,7 @@ std::string latency_table(int runs) {
   char line[256];
   {
     sss::ExplorerApp app;
+    app.params.backend = 0;  // the CPU, as the table says, whatever GPU the probe finds
     if (!app.init(context->api(), /*synchronous=*/false, &error)) return error + "\n";
     auto frame = [&] {
       ImGui::NewFrame();

@@ -130,8 +130,11 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
   draw_renderer_models(p);
 
   ImGui::Separator();
-  ImGui::Combo("Backend", &p.backend, "CPU\0OpenCL\0");
-  ImGui::BeginDisabled(p.backend == 0);
+  int backend_item = p.backend + 1;  // -1 automatic: a GPU the OpenCL probe found, else the CPU
+  if (ImGui::Combo("Backend", &backend_item, "Auto\0CPU\0OpenCL\0")) p.backend = backend_item - 1;
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Auto: OpenCL on a GPU with fp64 that the probe found, else the CPU");
+  ImGui::BeginDisabled(p.backend != 1);
   ImGui::Combo("Precision", &p.precision, "double\0float\0");
   ImGui::SliderInt("Device", &p.device, 0, std::max(0, opencl_devices - 1));
   ImGui::EndDisabled();

@@ -21,7 +21,9 @@ struct ExplorerParams {
   double eta = 1.3;
   double radius_mm = 10.0;            // 0.5 mm .. 10 m
   bool half_space = false;            // radius ∞
-  int backend = 0;                    // 0 cpu, 1 opencl
+  // -1 auto: the window resolves it once at start-up to OpenCL on a GPU the OpenCL probe
+  // finds, else the CPU (ExplorerApp); until then the CPU computes.
+  int backend = -1;                   // -1 auto, 0 cpu, 1 opencl
   int precision = 0;                  // 0 double, 1 float (OpenCL)
   int device = 0;
   float log10_tolerance = -16.0f;     // series truncation, relative to the peak
@@ -89,6 +91,7 @@ struct ExplorerStatus {
   bool preview = false;       // the shown result is a fast preview (while dragging)
   std::string error;          // inline error: the last good result stays on screen
   std::string summary;        // compute time, terms, backend, device, error estimate
+  std::string backend;        // "backend: ...": which computes, and why when chosen for the user
 };
 
 }  // namespace sss::ui

@@ -15,6 +15,7 @@
 #include "cli/commands.h"
 #include "png_file.h"
 #include "headless/osmesa_context.h"
+#include "opencl_probe.h"
 
 using namespace sss;
 
@@ -658,4 +659,67 @@ TEST_CASE("plot: an infinite value (1/r at s = 0) does not break the auto-fit", 
   s.fit_y = false;  // an overlay: the other curves frame the plot
   ui::fit_view({s, {"exact", 0xffffffff, false, {0, 1}, {0.5, 0.1}}}, view);
   CHECK(view.y_max == Approx(1));
+}
+
+TEST_CASE("the status line names the backend, chosen automatically from the OpenCL probe",
+          "[viewer][ui]") {
+  Harness t;  // default parameters: the automatic backend
+  t.frames(2);
+  const OpenClProbe& probe = opencl_probe();  // the app's, cached: no second probe
+  const OpenClAutoChoice choice = choose_opencl_gpu(probe);
+  INFO(t.app.status_line());
+  CHECK(t.app.params.backend == (choice.device >= 0 ? 1 : 0));
+  if (choice.device >= 0)
+    CHECK_THAT(t.app.status_line(), Catch::StartsWith("backend: OpenCL on " + choice.name +
+                                                      " (chosen automatically"));
+  else
+    CHECK_THAT(t.app.status_line(), Catch::StartsWith("backend: CPU (chosen automatically: " +
+                                                      choice.why + ")"));
+  // A broken driver: the line says why (the broken-driver test runs this with a fake ICD).
+  if (!probe.ok) CHECK_THAT(t.app.status_line(), Catch::Contains(probe.error));
+  CHECK_THAT(t.app.status_line(), Catch::Contains(t.app.status().summary));
+}
+
+TEST_CASE("the status line names a backend set by the caller, with no note", "[viewer][ui]") {
+  Harness t;
+  t.app.params.backend = 0;  // as `screenshot --backend cpu` sets it
+  t.frames(1);
+  CHECK_THAT(t.app.status_line(), Catch::StartsWith("backend: CPU; full "));
+}
+
+TEST_CASE("the window's first frame does not wait for the OpenCL probe", "[viewer][ui]") {
+  std::string error;
+  const int w = 320, h = 240;
+  const auto context = OsMesaContext::create(w, h, &error);
+  REQUIRE(context);
+  ImGuiContext* imgui = ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.DisplaySize = ImVec2(float(w), float(h));
+  io.DeltaTime = 1.0f / 60;
+  {
+    ExplorerApp app;  // as the window makes it: the worker, the automatic backend
+    REQUIRE(app.init(context->api(), /*synchronous=*/false, &error));
+    auto frame = [&] {
+      ImGui::NewFrame();
+      app.build_ui();
+      ImGui::Render();
+      app.render(w, h);
+    };
+    const auto start = std::chrono::steady_clock::now();
+    frame();
+    const double first = seconds_since(start);
+    while (app.params.backend == -1 && seconds_since(start) < 30) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      frame();
+    }
+    INFO(app.status_line());
+    CHECK(app.params.backend != -1);
+    CHECK_THAT(app.status_line(), Catch::Contains("chosen automatically"));
+    // A frame's own work (tens of ms on llvmpipe), well under the probe's time limit
+    // (1 s in the broken-driver test's hanging mode, which runs this).
+    CHECK(first < 0.5);
+    while (app.busy()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ImGui::DestroyContext(imgui);
 }

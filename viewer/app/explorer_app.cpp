@@ -5,8 +5,10 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 
 #include "app/figure_export.h"
 #include "controls_panel.h"
@@ -14,6 +16,7 @@
 #include "sphere_toolbar.h"
 
 #include <stdexcept>
+#include "opencl_probe.h"
 #include "opencl_series.h"
 
 namespace sss {
@@ -31,12 +34,18 @@ constexpr ImGuiWindowFlags kFixedWindow =
 
 }  // namespace
 
+ExplorerApp::ExplorerApp() : log(&std::cerr) {}
+
 bool ExplorerApp::init(const gl::Api& api, bool synchronous, std::string* error,
                        std::function<void()> on_result) {
   api_ = &api;
   if (!sphere_.init(api, error) || !mc_sphere_.init(api, error) || !imgui_.init(api, error))
     return false;
   if (!synchronous) worker_ = std::make_unique<ComputeWorker>(std::move(on_result));
+  // The window's frames go on while the probe runs (a hanging driver: up to its time
+  // limit); the CPU computes meanwhile.
+  if (!synchronous && params.backend == -1)
+    probe_ = std::async(std::launch::async, [] { return &opencl_probe(); });
   reflectance_view_.y_decades = 8;
   ratio_view_.log_y = false;
   terminator_view_.y_decades = 8;
@@ -77,6 +86,40 @@ void ExplorerApp::frame_default() {
     camera_.reset();
 }
 
+void ExplorerApp::resolve_backend() {
+  if (params.backend != -1) return;
+  const OpenClProbe* probe = nullptr;
+  if (probe_.valid()) {
+    if (probe_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+    probe = probe_.get();
+  } else {
+    probe = &opencl_probe();  // cached after the first call in the process
+  }
+  const OpenClAutoChoice choice = choose_opencl_gpu(*probe);
+  if (choice.device >= 0) {
+    params.backend = 1;
+    params.device = choice.device;
+    auto_note_ = "OpenCL on " + choice.name + " (chosen automatically: a GPU with fp64)";
+  } else {
+    params.backend = 0;
+    auto_note_ = "CPU (chosen automatically: " + choice.why + ")";
+    // What was computed before the choice ran on the CPU: it stands for it.
+    if (requested_.backend == -1) requested_.backend = 0;
+    if (shown_ && shown_->params.backend == -1) shown_->params.backend = 0;
+  }
+  auto_backend_ = params.backend;
+  auto_device_ = params.device;
+  if (!probe->ok && log && logged_fallback_ != probe->error) {
+    *log << "sss-explorer: OpenCL unavailable: " << probe->error << "; computing on the CPU\n";
+    logged_fallback_ = probe->error;
+  }
+}
+
+std::string ExplorerApp::status_line() const {
+  return (status_.computing ? "[computing] " : "") + status_.backend +
+         (status_.summary.empty() ? "" : "; " + status_.summary);
+}
+
 void ExplorerApp::request(bool preview) {
   ComputeRequest r;
   r.params = params;
@@ -102,6 +145,12 @@ void ExplorerApp::adopt(ComputeResult result) {
   if (!result.error.empty()) {
     status_.error = result.error;  // keep showing the last good result
     return;
+  }
+  if (result.params.backend == -1 && params.backend == 0) result.params.backend = 0;  // as above
+  if (!result.opencl_fallback.empty() && log && logged_fallback_ != result.opencl_fallback) {
+    *log << "sss-explorer: OpenCL unavailable: " << result.opencl_fallback
+         << "; computing on the CPU\n";
+    logged_fallback_ = result.opencl_fallback;
   }
   status_.error.clear();
   status_.preview = result.preview;
@@ -253,8 +302,18 @@ void ExplorerApp::adopt_lit_monte_carlo(const McSnapshot& snap) {
 }
 
 void ExplorerApp::build_ui() {
+  resolve_backend();
   if (worker_)
     if (auto done = worker_->take()) adopt(std::move(*done));
+  const bool chosen = params.backend == auto_backend_ &&
+                      (params.backend == 0 || params.device == auto_device_);
+  const bool fell_back = params.backend == 1 && shown_ && shown_->params.backend == 1 &&
+                         !shown_->opencl_fallback.empty();
+  status_.backend = params.backend == -1 ? "backend: CPU until OpenCL has been asked for a GPU"
+                    : fell_back ? "backend: CPU (OpenCL unavailable: " + shown_->opencl_fallback + ")"
+                    : chosen && !auto_note_.empty() ? "backend: " + auto_note_
+                    : params.backend == 0 ? "backend: CPU"
+                                          : "backend: OpenCL device " + std::to_string(params.device);
   update_monte_carlo();
   ImGuiIO& io = ImGui::GetIO();
   if (!io.WantTextInput) {
@@ -481,7 +540,7 @@ void ExplorerApp::plot_panel() {
     ImGui::TextWrapped("%s (showing the last good result)", status_.error.c_str());
     ImGui::PopStyleColor();
   }
-  ImGui::TextWrapped("%s%s", status_.computing ? "[computing] " : "", status_.summary.c_str());
+  ImGui::TextWrapped("%s", status_line().c_str());
   const std::string figure = figure_message_.empty() ? figures_.status() : figure_message_;
   if (!figure.empty()) ImGui::TextDisabled("%s", figure.c_str());
   if (!mc_message_.empty()) ImGui::TextDisabled("%s", mc_message_.c_str());
@@ -507,7 +566,9 @@ std::vector<std::string> ExplorerApp::export_figure(const std::vector<unsigned c
     std::copy(&rgba[(static_cast<std::size_t>(y) * width + x0) * 4],
               &rgba[(static_cast<std::size_t>(y) * width + x1) * 4],
               &crop[static_cast<std::size_t>(y - y0) * (x1 - x0) * 4]);
-  return write_figure(shown_->params, *shown_, crop, x1 - x0, y1 - y0, prefix, width, height);
+  ui::ExplorerParams computed = shown_->params;
+  if (computed.backend == -1) computed.backend = 0;  // computed before the choice: on the CPU
+  return write_figure(computed, *shown_, crop, x1 - x0, y1 - y0, prefix, width, height);
 }
 
 void ExplorerApp::render(int fb_width, int fb_height) {

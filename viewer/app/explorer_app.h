@@ -4,6 +4,8 @@
 #pragma once
 
 #include <functional>
+#include <future>
+#include <iosfwd>
 #include <memory>
 #include <string>
 
@@ -17,11 +19,15 @@
 
 namespace sss {
 
+struct OpenClProbe;
+
 class ExplorerApp {
  public:
   // synchronous: compute on the calling thread (headless screenshots, tests).
   // on_result, when given, runs on the worker's thread as each result is ready (the
-  // window wakes its event loop with it).
+  // window wakes its event loop with it). With the automatic backend (params.backend -1)
+  // the OpenCL probe starts here on a thread of its own; synchronous, the first frame
+  // waits for it (at most its time limit, once per process).
   bool init(const gl::Api& api, bool synchronous, std::string* error,
             std::function<void()> on_result = {});
   // Between ImGui::NewFrame() and ImGui::Render().
@@ -31,6 +37,11 @@ class ExplorerApp {
 
   ui::ExplorerParams params;
   const ui::ExplorerStatus& status() const { return status_; }
+  // The line under the plots: [computing], the backend, the last result's summary.
+  std::string status_line() const;
+  // Where the automatic choice and OpenCL's fallbacks are reported once (null: nowhere).
+  std::ostream* log;
+  ExplorerApp();
   const ComputeResult* shown() const { return shown_ ? &*shown_ : nullptr; }
   bool busy() const { return worker_ && worker_->busy(); }
   // Whether the next frames change on their own (a computation in flight, Monte Carlo
@@ -67,6 +78,7 @@ class ExplorerApp {
   bool monte_carlo_lit() const { return mc_lit_ && !mc_series_.empty(); }
 
  private:
+  void resolve_backend();  // the automatic backend, once the probe has answered
   void request(bool preview);
   void adopt(ComputeResult result);
   void update_monte_carlo();
@@ -107,6 +119,9 @@ class ExplorerApp {
   bool sphere_held_ = false;    // a mouse drag on the sphere in progress
   int framed_source_ = -1;      // the source the default framing was made for
   int opencl_devices_ = -1;  // not yet enumerated
+  std::future<const OpenClProbe*> probe_;  // the window's probe, started by init
+  int auto_backend_ = -1, auto_device_ = -1;  // what the automatic choice set
+  std::string auto_note_, logged_fallback_;
   float sphere_rect_[4] = {0, 0, 0, 0};  // x, y, w, h in ImGui pixels: the sphere panel
   float view_rect_[4] = {0, 0, 0, 0};    // the split sphere's own square within it
   float plot_rect_[4] = {0, 0, 0, 0};

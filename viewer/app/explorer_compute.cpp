@@ -263,6 +263,7 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
     const std::string pencil_summary = summary_start(request, r, facts, fallback, kept != nullptr);
     std::string progress;  // of the column being integrated, for the stages' summary
     auto finish = [&] {  // the curves, the lit right half and the summary from what is there
+      r.opencl_fallback = fallback;
       r.renderer_reflectance = renderer_series(r.renderer, p, s, false);
       if (r.has_lit) r.renderer_terminator = renderer_series(r.renderer, p, r.lit[0].angle_deg, true);
       std::string pending;

@@ -65,6 +65,7 @@ struct ComputeResult {
   double paper_peak_luminance = 0;
   double milliseconds = 0;
   std::string summary;
+  std::string opencl_fallback;  // OpenCL was asked for but unavailable: why (the CPU summed)
 };
 
 // Whether `previous` may serve `request` (ComputeRequest::previous).

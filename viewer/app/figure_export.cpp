@@ -111,7 +111,7 @@ std::vector<std::string> write_figure(const ui::ExplorerParams& p, const Compute
     << (p.half_space ? std::string("\"inf\"") : format_number(p.radius_mm))
     << ",\n  \"tolerance\": " << format_number(std::pow(10.0, p.log10_tolerance))
     << ",\n  \"exposure_stops\": " << format_number(p.exposure) << ",\n  \"backend\": \""
-    << (p.backend ? "opencl" : "cpu") << "\",\n  \"precision\": \""
+    << (p.backend == 1 ? "opencl" : "cpu") << "\",\n  \"precision\": \""
     << (p.precision ? "float" : "double") << "\",\n  \"reflectance_units\": \"mm^-2 per unit source power\""
     << ",\n  \"note\": \"the plot is regenerated at its auto-fitted range; a zoom is not reproduced\""
     << ",\n  \"files\": {\"png\": " << json_string(png) << ", \"csv\": " << json_string(csv)
