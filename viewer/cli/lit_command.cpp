@@ -5,6 +5,7 @@
 
 #include "arguments.h"
 #include "command_support.h"
+#include "command_tables.h"
 #include "commands.h"
 #include "lighting/distant_light.h"
 #include "parameter_error.h"
@@ -91,11 +92,6 @@ EXIT STATUS
 
 namespace {
 
-const std::vector<std::string> kValueOptions = {
-    "sigma-s", "sigma-a", "eta",       "radius", "angles",   "samples",
-    "material", "channel", "backend", "precision", "device", "tolerance",
-    "source",   "boundary", "models"};
-
 struct ResolvedLit {
   ResolvedMedium medium;
   std::vector<double> angles;
@@ -127,61 +123,62 @@ ResolvedLit resolve(const Arguments& a) {
   return r;
 }
 
-void write_lit(const std::vector<std::string>& args, const ResolvedLit& r, const LitProfile& p,
-               const std::vector<NamedColumn>& renderer, std::ostream& out) {
-  out << "# sss-explorer lit: a sphere under a distant light, the exact diffusion solution"
-         " (arXiv 1010.2623) beside the dipole [JMLH01]\n";
-  out << "# command: sss-explorer lit " << quote_command_line(args) << "\n";
-  write_medium_lines(r.medium, p.quantities, out);
-  if (r.options.model != SphereModel{}) write_model_line(r.options.model, out);
-  write_renderer_lines(r.renderer, out);
-  out << "# light: distant and collimated; angle_deg = gamma between the surface normal and"
-         " the direction towards the light (0 faces it, 90 terminator, 180 dark pole)\n";
-  out << "# units: B/E0, exitance per unit irradiance on a plane facing the light,"
-         " dimensionless; alpha' and the entry's exact Fresnel transmittance included, no exit"
-         " factor\n";
-  out << "# series: correction summed on " << p.summed_on << "; terms=" << p.terms
-      << ", tolerance=" << format_number(r.options.tolerance)
-      << " (relative, where B >= 1e-3 of its peak)\n";
-  std::size_t unresolved = 0;
-  for (std::size_t i = 0; i < p.exact.size(); ++i) unresolved += !p.significant(i);
-  out << "# below_error samples: " << unresolved << " of " << p.exact.size() << "\n";
-  out << "angle_deg,exact,dipole,chord_dipole,local,exact_error,exact_status";
-  for (const NamedColumn& c : renderer) out << ',' << c.name;
-  out << '\n';
-  for (std::size_t i = 0; i < p.exact.size(); ++i) {
-    out << csv_number(p.angle_deg[i]) << ',' << csv_number(p.exact[i]) << ','
-        << csv_number(p.dipole[i]) << ',' << csv_number(p.chord_dipole[i]) << ','
-        << csv_number(p.local[i]) << ',' << csv_number(p.exact_error[i]) << ','
-        << (p.significant(i) ? "ok" : "below_error");
-    for (const NamedColumn& c : renderer) out << ',' << csv_number(c.values[i]);
-    out << '\n';
-  }
+CommandTable make_table(const std::vector<std::string>& args, const ResolvedLit& r,
+                        const LitProfile& p, const std::vector<NamedColumn>& renderer) {
+  CommandTable t = table_head(
+      "sss-explorer lit: a sphere under a distant light, the exact diffusion solution"
+      " (arXiv 1010.2623) beside the dipole [JMLH01]",
+      "lit", args, r.medium, p.quantities, r.options.model, r.renderer);
+  t.add("light", "light: distant and collimated; angle_deg = gamma between the surface normal and"
+                 " the direction towards the light (0 faces it, 90 terminator, 180 dark pole)");
+  t.add("units", "units: B/E0, exitance per unit irradiance on a plane facing the light,"
+                 " dimensionless; alpha' and the entry's exact Fresnel transmittance included, no"
+                 " exit factor");
+  t.add("series", "series: correction summed on " + p.summed_on + "; terms=" +
+                      std::to_string(p.terms) + ", tolerance=" +
+                      format_number(r.options.tolerance) +
+                      " (relative, where B >= 1e-3 of its peak)");
+  std::vector<std::string> status = add_below_error(t, p.exact, p.exact_error);
+  t.add_numbers("angle_deg", p.angle_deg);
+  t.add_numbers("exact", p.exact);
+  t.add_numbers("dipole", p.dipole);
+  t.add_numbers("chord_dipole", p.chord_dipole);
+  t.add_numbers("local", p.local);
+  t.add_numbers("exact_error", p.exact_error);
+  t.add_texts("exact_status", std::move(status));
+  for (const NamedColumn& c : renderer) t.add_numbers(c.name, c.values);
+  return t;
 }
 
 }  // namespace
 
+const std::vector<std::string>& lit_options() {
+  static const std::vector<std::string> options = {
+      "sigma-s", "sigma-a", "eta",       "radius", "angles",   "samples",
+      "material", "channel", "backend", "precision", "device", "tolerance",
+      "source",   "boundary", "models"};
+  return options;
+}
+
+CommandTable lit_table(const std::vector<std::string>& args, const Arguments& a,
+                       const TableContext& context) {
+  ResolvedLit r = resolve(a);
+  r.options.cancel = context.cancel;
+  const auto summer = choose_summer("lit", r.backend, context);
+  const LitProfile p =
+      lit_profiles({r.medium.medium}, r.medium.radius_mm, r.angles, r.options, summer.get())
+          .front();
+  LitColumnOptions lo;
+  lo.tolerance = std::max(r.options.tolerance, 1e-6);
+  const std::vector<NamedColumn> renderer =
+      renderer_lit_columns(r.medium.medium, r.medium.radius_mm, r.angles, r.renderer, lo);
+  CommandTable t = make_table(args, r, p, renderer);
+  t.fell_back = r.backend.backend == "opencl" && !summer;
+  return t;
+}
+
 int run_lit(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  return guarded("lit", err, [&] {
-    const Arguments a(args, kValueOptions, {"help"});
-    if (a.has("help")) {
-      out << kLitHelp;
-      return 0;
-    }
-    const ResolvedLit r = resolve(a);
-    const auto summer =
-        choose_summer("lit", r.backend.backend, r.backend.precision, r.backend.device, err);
-    const LitProfile p =
-        lit_profiles({r.medium.medium}, r.medium.radius_mm, r.angles, r.options, summer.get())
-            .front();
-    LitColumnOptions lo;
-    lo.tolerance = std::max(r.options.tolerance, 1e-6);
-    const std::vector<NamedColumn> renderer =
-        renderer_lit_columns(r.medium.medium, r.medium.radius_mm, r.angles, r.renderer, lo);
-    std::ostringstream buffer;
-    write_lit(args, r, p, renderer, buffer);
-    return write_output("lit", buffer.str(), out, err);
-  });
+  return run_table_command("lit", kLitHelp, lit_options(), lit_table, args, {}, out, err);
 }
 
 }  // namespace sss::cli

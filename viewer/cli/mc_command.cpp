@@ -12,6 +12,7 @@
 #include "monte_carlo.h"
 #include "arguments.h"
 #include "command_support.h"
+#include "command_tables.h"
 #include "commands.h"
 #include "opencl_mc.h"
 #include "parameter_error.h"
@@ -129,120 +130,146 @@ std::string estimate(const McEstimate& e) {
 
 }  // namespace
 
+const std::vector<std::string>& mc_options() {
+  static const std::vector<std::string> options = {
+      "sigma-s", "sigma-a", "radius",     "eta",  "g",       "photons", "light",
+      "distances", "samples", "max-distance", "angles", "ring-width", "seed", "batches",
+      "backend", "device",  "source",     "boundary", "models"};
+  return options;
+}
+
+CommandTable mc_table(const std::vector<std::string>& args, const Arguments& a,
+                      const TableContext& context) {
+  const SphereModel model = resolve_model(a);
+  const std::vector<RendererColumn> renderer = resolve_renderer_columns(a);
+  McOptions o;
+  for (const char* required : {"sigma-s", "sigma-a", "radius", "photons"})
+    if (!a.has(required)) throw UsageError(std::string("missing --") + required);
+  o.sigma_s_per_mm = *a.number("sigma-s");
+  o.sigma_a_per_mm = *a.number("sigma-a");
+  o.radius_mm = *a.number("radius");
+  o.eta = a.number("eta").value_or(1.3);
+  o.g = a.number("g").value_or(0.0);
+  const double photons = *a.number("photons");
+  if (!(photons >= 1 && photons <= 1e12 && photons == std::floor(photons)))
+    throw ParameterError("photons", photons, "whole numbers in [1, 1e12]", "");
+  o.photons = std::uint64_t(photons);
+  const long long seed = a.integer("seed").value_or(1);
+  if (seed < 0) throw ParameterError("seed", double(seed), "[0, 2^63)", "");
+  o.seed = std::uint64_t(seed);
+  o.batches = int(a.integer("batches").value_or(10));
+  const std::string light = a.text("light").value_or("pencil");
+  if (light != "pencil" && light != "directional")
+    throw UsageError("--light: '" + light + "' is not one of pencil, directional");
+  const bool directional = light == "directional";
+  if (directional) {
+    o.light = McLight::directional;
+    o.ring_angles_deg = ring_angles(a);
+    o.ring_width_deg = a.number("ring-width").value_or(o.ring_width_deg);
+  } else {
+    if (a.has("angles") || a.has("ring-width"))
+      throw UsageError("--angles and --ring-width go with --light directional");
+    o.ring_edges_mm = ring_edges(a, o.radius_mm);
+  }
+  validate(o);
+  const std::string backend = a.text("backend").value_or("cpu");
+  if (backend != "cpu" && backend != "opencl")
+    throw UsageError("--backend: '" + backend + "' is not one of cpu, opencl");
+  std::unique_ptr<OpenClMonteCarlo> device;
+  if (backend == "opencl") {
+    std::string why;
+    device = OpenClMonteCarlo::create(int(a.integer("device").value_or(-1)), &why);
+    if (!device && context.log)
+      *context.log << "sss-explorer mc: OpenCL unavailable (" << why << "); running on the CPU\n";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const McProgress& progress = context.progress;
+  // The OpenCL run checks `cancel` between launches, the CPU run between chunks of photons.
+  const McTally tally = device ? device->run(o, progress, context.cancel)
+                               : mc_run_cpu(o, progress, context.cancel);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  McResult r = mc_estimate(o, tally);
+  const DiffusionRings d = diffusion_rings(o, model, renderer);
+
+  CommandTable t;
+  t.fell_back = backend == "opencl" && !device;
+  t.add("command", "sss-explorer mc " + quote_command_line(args));
+  std::ostringstream line;
+  line << "sigma_s=" << format_number(o.sigma_s_per_mm) << " mm^-1 (g=" << format_number(o.g)
+       << ", sigma_s'=" << format_number(o.sigma_s_per_mm * (1 - o.g)) << "), sigma_a="
+       << format_number(o.sigma_a_per_mm) << " mm^-1, eta=" << format_number(o.eta)
+       << ", radius=" << (std::isinf(o.radius_mm) ? std::string("inf") : format_number(o.radius_mm) + " mm")
+       << ", photons=" << o.photons << ", seed=" << o.seed << ", batches=" << o.batches;
+  t.add("parameters", line.str());
+  std::ostringstream lines;
+  write_model_line(model, lines);
+  write_renderer_lines(renderer, lines);
+  t.add_lines(lines.str());
+  if (directional)
+    t.add("light", "light: directional, from +z over the projected disk (E0 pi R^2); ring width = " +
+                       format_number(o.ring_width_deg) +
+                       " degrees: ring i is [a_i - w/2, a_i + w/2] within [0, 180] of gamma",
+          {{"ring_width_deg", o.ring_width_deg}});
+  auto values = [](const McEstimate& e) {
+    return std::vector<std::pair<std::string, double>>{{"value", e.value},
+                                                       {"stderr", e.standard_error}};
+  };
+  t.add("reflected", std::string("total diffuse reflectance (") +
+                         (directional ? "fraction of the power on the disk" : "fraction of incident power") +
+                         ") = " + estimate(r.reflected),
+        values(r.reflected));
+  t.add("absorbed", "absorbed fraction = " + estimate(r.absorbed), values(r.absorbed));
+  t.add("specular",
+        std::string("specular reflection at entry (Fresnel, ") +
+            (directional ? "sampled) = " + estimate(r.specular) : "exact) = " + format_number(r.specular.value)),
+        directional ? values(r.specular) : std::vector<std::pair<std::string, double>>{{"value", r.specular.value}});
+  t.add("lost", "left inside at the interaction cap = " + estimate(r.lost), values(r.lost));
+  char text[160];
+  const double sum = r.reflected.value + r.absorbed.value + r.specular.value + r.lost.value;
+  const double within = r.reflected.standard_error + r.absorbed.standard_error + r.specular.standard_error;
+  std::snprintf(text, sizeof text, "%.6g (1 within %.2g)", sum, within);
+  t.add("sum", std::string("reflected + absorbed + specular + lost = ") + text,
+        {{"value", sum}, {"within", within}});
+  std::snprintf(text, sizeof text, "%.4g s, %.4g photons/s", seconds, double(o.photons) / seconds);
+  t.add("timing", (device ? device->describe() : std::string("cpu")) + ": " + text,
+        {{"seconds", seconds}, {"photons_per_second", double(o.photons) / seconds}});
+  if (!d.note.empty()) t.add("note", d.note);
+
+  // NaN (no sphere solution) is an empty cell.
+  constexpr bool kNanEmpty = true;
+  std::vector<double> mc, mc_stderr;
+  for (const McEstimate& e : r.exitance) {
+    mc.push_back(e.value);
+    mc_stderr.push_back(e.standard_error);
+  }
+  t.add_numbers(directional ? "angle_deg" : "distance_mm",
+                directional ? r.ring_angle_deg : r.ring_centre_mm, kNanEmpty);
+  t.add_numbers("mc", mc, kNanEmpty);
+  t.add_numbers("mc_stderr", mc_stderr, kNanEmpty);
+  t.add_numbers("exact", d.exact, kNanEmpty);
+  t.add_numbers("dipole", d.dipole, kNanEmpty);
+  t.add_numbers("model", d.model, kNanEmpty);
+  for (std::size_t k = 0; k < renderer.size(); ++k)
+    t.add_numbers(renderer_column_name(renderer[k]),
+                  k < d.renderer.size() ? d.renderer[k].values
+                                        : std::vector<double>(r.exitance.size(), NAN),
+                  kNanEmpty);
+  return t;
+}
+
 int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  return guarded("mc", err, [&] {
-    const Arguments a(args,
-                      {"sigma-s", "sigma-a", "radius", "eta", "g", "photons", "light", "distances",
-                       "samples", "max-distance", "angles", "ring-width", "seed", "batches",
-                       "backend", "device", "source", "boundary", "models"},
-                      {"help"});
-    if (a.has("help")) {
-      out << kMcHelp;
-      return 0;
-    }
-    const SphereModel model = resolve_model(a);
-    const std::vector<RendererColumn> renderer = resolve_renderer_columns(a);
-    McOptions o;
-    for (const char* required : {"sigma-s", "sigma-a", "radius", "photons"})
-      if (!a.has(required)) throw UsageError(std::string("missing --") + required);
-    o.sigma_s_per_mm = *a.number("sigma-s");
-    o.sigma_a_per_mm = *a.number("sigma-a");
-    o.radius_mm = *a.number("radius");
-    o.eta = a.number("eta").value_or(1.3);
-    o.g = a.number("g").value_or(0.0);
-    const double photons = *a.number("photons");
-    if (!(photons >= 1 && photons <= 1e12 && photons == std::floor(photons)))
-      throw ParameterError("photons", photons, "whole numbers in [1, 1e12]", "");
-    o.photons = std::uint64_t(photons);
-    const long long seed = a.integer("seed").value_or(1);
-    if (seed < 0) throw ParameterError("seed", double(seed), "[0, 2^63)", "");
-    o.seed = std::uint64_t(seed);
-    o.batches = int(a.integer("batches").value_or(10));
-    const std::string light = a.text("light").value_or("pencil");
-    if (light != "pencil" && light != "directional")
-      throw UsageError("--light: '" + light + "' is not one of pencil, directional");
-    const bool directional = light == "directional";
-    if (directional) {
-      o.light = McLight::directional;
-      o.ring_angles_deg = ring_angles(a);
-      o.ring_width_deg = a.number("ring-width").value_or(o.ring_width_deg);
-    } else {
-      if (a.has("angles") || a.has("ring-width"))
-        throw UsageError("--angles and --ring-width go with --light directional");
-      o.ring_edges_mm = ring_edges(a, o.radius_mm);
-    }
-    validate(o);
-    const std::string backend = a.text("backend").value_or("cpu");
-    if (backend != "cpu" && backend != "opencl")
-      throw UsageError("--backend: '" + backend + "' is not one of cpu, opencl");
-    std::unique_ptr<OpenClMonteCarlo> device;
-    if (backend == "opencl") {
-      std::string why;
-      device = OpenClMonteCarlo::create(int(a.integer("device").value_or(-1)), &why);
-      if (!device) err << "sss-explorer mc: OpenCL unavailable (" << why << "); running on the CPU\n";
-    }
-    const bool tty = isatty(STDERR_FILENO);
-    const auto start = std::chrono::steady_clock::now();
-    auto last = start;
-    const McProgress progress = [&](std::uint64_t done, std::uint64_t total) {
-      const auto now = std::chrono::steady_clock::now();
-      if (!tty || (now - last < std::chrono::milliseconds(200) && done < total)) return;
-      last = now;
-      const int width = 40, filled = int(width * double(done) / double(total));
-      err << "\rmc [" << std::string(filled, '#') << std::string(width - filled, ' ') << "] "
-          << done << "/" << total << " photons" << (done == total ? "\n" : "") << std::flush;
-    };
-    const McTally tally = device ? device->run(o, progress) : mc_run_cpu(o, progress);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    McResult r = mc_estimate(o, tally);
-    const DiffusionRings d = diffusion_rings(o, model, renderer);
-    out << "# sss-explorer mc " << quote_command_line(args) << "\n";
-    out << "# sigma_s=" << format_number(o.sigma_s_per_mm) << " mm^-1 (g=" << format_number(o.g)
-        << ", sigma_s'=" << format_number(o.sigma_s_per_mm * (1 - o.g)) << "), sigma_a="
-        << format_number(o.sigma_a_per_mm) << " mm^-1, eta=" << format_number(o.eta)
-        << ", radius=" << (std::isinf(o.radius_mm) ? std::string("inf") : format_number(o.radius_mm) + " mm")
-        << ", photons=" << o.photons << ", seed=" << o.seed << ", batches=" << o.batches << "\n";
-    write_model_line(model, out);
-    write_renderer_lines(renderer, out);
-    if (directional)
-      out << "# light: directional, from +z over the projected disk (E0 pi R^2); ring width = "
-          << format_number(o.ring_width_deg)
-          << " degrees: ring i is [a_i - w/2, a_i + w/2] within [0, 180] of gamma\n";
-    out << "# total diffuse reflectance ("
-        << (directional ? "fraction of the power on the disk" : "fraction of incident power")
-        << ") = " << estimate(r.reflected) << "\n";
-    out << "# absorbed fraction = " << estimate(r.absorbed) << "\n";
-    out << "# specular reflection at entry (Fresnel, "
-        << (directional ? "sampled) = " + estimate(r.specular) : "exact) = " + format_number(r.specular.value))
-        << "\n";
-    out << "# left inside at the interaction cap = " << estimate(r.lost) << "\n";
-    char line[160];
-    std::snprintf(line, sizeof line, "%.6g (1 within %.2g)",
-                  r.reflected.value + r.absorbed.value + r.specular.value + r.lost.value,
-                  r.reflected.standard_error + r.absorbed.standard_error + r.specular.standard_error);
-    out << "# reflected + absorbed + specular + lost = " << line << "\n";
-    std::snprintf(line, sizeof line, "%.4g s, %.4g photons/s", seconds, double(o.photons) / seconds);
-    out << "# " << (device ? device->describe() : std::string("cpu")) << ": " << line << "\n";
-    if (!d.note.empty()) out << "# " << d.note << "\n";
-    out << (directional ? "angle_deg" : "distance_mm") << ",mc,mc_stderr,exact,dipole,model";
-    for (RendererColumn c : renderer) out << ',' << renderer_column_name(c);
-    out << '\n';
-    for (std::size_t i = 0; i < r.exitance.size(); ++i) {
-      auto cell = [](double v) {
-        char b[40];
-        if (std::isnan(v)) return std::string();
-        std::snprintf(b, sizeof b, "%.10g", v);
-        return std::string(b);
-      };
-      out << cell(directional ? r.ring_angle_deg[i] : r.ring_centre_mm[i]) << ',' << cell(r.exitance[i].value) << ','
-          << cell(r.exitance[i].standard_error) << ',' << cell(d.exact[i]) << ','
-          << cell(d.dipole[i]) << ',' << cell(d.model[i]);
-      for (std::size_t k = 0; k < renderer.size(); ++k)
-        out << ',' << (k < d.renderer.size() ? cell(d.renderer[k].values[i]) : std::string());
-      out << '\n';
-    }
-    return 0;
-  });
+  TableContext context;
+  const bool tty = isatty(STDERR_FILENO);
+  auto last = std::chrono::steady_clock::now();
+  context.progress = [&](std::uint64_t done, std::uint64_t total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!tty || (now - last < std::chrono::milliseconds(200) && done < total)) return;
+    last = now;
+    const int width = 40, filled = int(width * double(done) / double(total));
+    err << "\rmc [" << std::string(filled, '#') << std::string(width - filled, ' ') << "] "
+        << done << "/" << total << " photons" << (done == total ? "\n" : "") << std::flush;
+  };
+  return run_table_command("mc", kMcHelp, mc_options(), mc_table, args, context, out, err);
 }
 
 }  // namespace sss::cli

@@ -5,6 +5,7 @@
 
 #include "arguments.h"
 #include "command_support.h"
+#include "command_tables.h"
 #include "commands.h"
 #include "materials.h"
 #include "opencl_series.h"
@@ -107,11 +108,6 @@ EXIT STATUS
 
 namespace {
 
-const std::vector<std::string> kValueOptions = {
-    "sigma-s",  "sigma-a", "eta",     "radius",    "distances", "samples", "max-distance",
-    "material", "channel", "backend", "precision", "device",    "tolerance",
-    "source",   "boundary", "models"};
-
 struct ResolvedProfile {
   ResolvedMedium medium;
   std::vector<double> distances;
@@ -158,67 +154,66 @@ ResolvedProfile resolve(const Arguments& a) {
   return r;
 }
 
-void write_profile(const std::vector<std::string>& args, const ResolvedProfile& r,
-                   const Profile& p, const std::vector<NamedColumn>& renderer,
-                   std::ostream& out) {
-  const MediumQuantities& q = p.quantities;
-  out << "# sss-explorer profile: exact diffusion solution on a sphere (arXiv 1010.2623)"
-         " beside the dipole [JMLH01]\n";
-  out << "# command: sss-explorer profile " << quote_command_line(args) << "\n";
-  write_medium_lines(r.medium, q, out);
-  if (r.options.model != SphereModel{}) write_model_line(r.options.model, out);
-  write_renderer_lines(r.renderer, out);
-  out << "# units: distance in mm; reflectance per unit source power in mm^-2 (paper eq. 5);"
-         " multiply by albedo for Jensen's R_d\n";
-  out << "# series: summed on " << p.summed_on << "; coefficients in long double on the CPU; terms="
-      << p.terms << ", truncation_bound=" << format_number(p.truncation_bound)
-      << " mm^-2, tolerance=" << format_number(r.options.tolerance);
+CommandTable make_table(const std::vector<std::string>& args, const ResolvedProfile& r,
+                        const Profile& p, const std::vector<NamedColumn>& renderer) {
+  CommandTable t = table_head(
+      "sss-explorer profile: exact diffusion solution on a sphere (arXiv 1010.2623)"
+      " beside the dipole [JMLH01]",
+      "profile", args, r.medium, p.quantities, r.options.model, r.renderer);
+  t.add("units", "units: distance in mm; reflectance per unit source power in mm^-2 (paper eq. 5);"
+                 " multiply by albedo for Jensen's R_d");
+  std::ostringstream series;
+  series << "series: summed on " << p.summed_on << "; coefficients in long double on the CPU; terms="
+         << p.terms << ", truncation_bound=" << format_number(p.truncation_bound)
+         << " mm^-2, tolerance=" << format_number(r.options.tolerance);
   if (r.options.model.source == SourceModel::beam && r.options.tolerance < kBeamToleranceFloor)
-    out << " (the beam's series stop at " << format_number(kBeamToleranceFloor)
-        << "; truncation_bound is its estimate at the smallest distance)";
-  out << ", converged=" << (p.converged ? "yes" : "NO") << "\n";
-  std::size_t unresolved = 0;
-  for (std::size_t i = 0; i < p.exact.size(); ++i) unresolved += !p.significant(i);
-  out << "# below_error samples: " << unresolved << " of " << p.exact.size() << "\n";
-  out << "distance_mm,exact,dipole,planar_dipole,chord_dipole,exact_error,exact_status";
-  for (const NamedColumn& c : renderer) out << ',' << c.name;
-  out << '\n';
-  for (std::size_t i = 0; i < p.exact.size(); ++i) {
-    out << csv_number(p.distance_mm[i]) << ',' << csv_number(p.exact[i]) << ','
-        << csv_number(p.dipole[i]) << ',' << csv_number(p.planar_dipole[i]) << ','
-        << csv_number(p.chord_dipole[i]) << ',' << csv_number(p.exact_error[i]) << ','
-        << (p.significant(i) ? "ok" : "below_error");
-    for (const NamedColumn& c : renderer) out << ',' << csv_number(c.values[i]);
-    out << '\n';
-  }
+    series << " (the beam's series stop at " << format_number(kBeamToleranceFloor)
+           << "; truncation_bound is its estimate at the smallest distance)";
+  series << ", converged=" << (p.converged ? "yes" : "NO");
+  t.add("series", series.str());
+  std::vector<std::string> status = add_below_error(t, p.exact, p.exact_error);
+  t.add_numbers("distance_mm", p.distance_mm);
+  t.add_numbers("exact", p.exact);
+  t.add_numbers("dipole", p.dipole);
+  t.add_numbers("planar_dipole", p.planar_dipole);
+  t.add_numbers("chord_dipole", p.chord_dipole);
+  t.add_numbers("exact_error", p.exact_error);
+  t.add_texts("exact_status", std::move(status));
+  for (const NamedColumn& c : renderer) t.add_numbers(c.name, c.values);
+  return t;
 }
 
 }  // namespace
 
+const std::vector<std::string>& profile_options() {
+  static const std::vector<std::string> options = {
+      "sigma-s",  "sigma-a", "eta",     "radius",    "distances", "samples", "max-distance",
+      "material", "channel", "backend", "precision", "device",    "tolerance",
+      "source",   "boundary", "models"};
+  return options;
+}
+
+CommandTable profile_table(const std::vector<std::string>& args, const Arguments& a,
+                           const TableContext& context) {
+  ResolvedProfile r = resolve(a);
+  r.options.cancel = context.cancel;
+  const auto summer = choose_summer("profile", r.backend, context);
+  const Profile p = sphere_profiles({r.medium.medium}, r.medium.radius_mm, r.distances,
+                                    r.options, summer.get())
+                        .front();
+  if (!p.converged)
+    throw ComputationError("the series did not converge within " + std::to_string(p.terms) +
+                           " terms (tail bound " + format_number(p.truncation_bound) +
+                           " mm^-2)");
+  const std::vector<NamedColumn> renderer = renderer_pencil_columns(
+      r.medium.medium, r.medium.radius_mm, r.distances, r.renderer);
+  CommandTable t = make_table(args, r, p, renderer);
+  t.fell_back = r.backend.backend == "opencl" && !summer;
+  return t;
+}
+
 int run_profile(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  return guarded("profile", err, [&] {
-    const Arguments a(args, kValueOptions, {"help"});
-    if (a.has("help")) {
-      out << kProfileHelp;
-      return 0;
-    }
-    const ResolvedProfile r = resolve(a);
-    const auto summer =
-        choose_summer("profile", r.backend.backend, r.backend.precision, r.backend.device, err);
-    const Profile p = sphere_profiles({r.medium.medium}, r.medium.radius_mm, r.distances,
-                                      r.options, summer.get())
-                          .front();
-    if (!p.converged) {
-      err << "sss-explorer profile: the series did not converge within " << p.terms
-          << " terms (tail bound " << format_number(p.truncation_bound) << " mm^-2)\n";
-      return 1;
-    }
-    const std::vector<NamedColumn> renderer = renderer_pencil_columns(
-        r.medium.medium, r.medium.radius_mm, r.distances, r.renderer);
-    std::ostringstream buffer;
-    write_profile(args, r, p, renderer, buffer);
-    return write_output("profile", buffer.str(), out, err);
-  });
+  return run_table_command("profile", kProfileHelp, profile_options(), profile_table, args, {}, out, err);
 }
 
 }  // namespace sss::cli
