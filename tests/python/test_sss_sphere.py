@@ -88,6 +88,16 @@ def test_profile_matches_the_command_line():
     assert len(res["exact"]) == 64
 
 
+def test_a_long_profile_matches_row_for_row():
+    # 20,001 rows: the CSV is formatted in blocks of 512 rows on several threads, rounds of 8
+    # blocks (viewer/cli/command_tables.cpp); every row must come out once, in order.
+    kw = dict(material="Skin1", channel="g", radius=3, samples=20001, max_distance=9)
+    res = sss_sphere.profile(**kw)
+    meta, columns = run_cli("profile", **kw)
+    assert_same_columns(res, columns)
+    assert len(columns["distance_mm"]) == 20001 and np.all(np.diff(columns["distance_mm"]) > 0)
+
+
 def test_profile_beam_robin_from_a_numpy_array():
     kw = dict(sigma_s=1.0, sigma_a=0.01, radius=5, distances=np.array([0.5, 1, 2, 3.25]),
               source="beam", boundary="robin", models=["pbd", "burley"], tolerance=1e-09)

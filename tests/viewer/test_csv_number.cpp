@@ -60,7 +60,7 @@ TEST_CASE("csv numbers spell infinities and NaN as strtod and Python's float() r
   CHECK(sss::cli::csv_number(inf) == "inf");  // burley's 1/r at s = 0
   CHECK(sss::cli::csv_number(-inf) == "-inf");
   CHECK(std::isnan(std::strtod(sss::cli::csv_number(std::nan("")).c_str(), nullptr)));
-  std::string row = "x";
-  sss::cli::append_csv_number(row, 2.5);
-  CHECK(row == "x2.5");
+  char row[1 + sss::cli::kCsvNumberMax] = "x";
+  CHECK(std::string(row, sss::cli::put_csv_number(row + 1, -2.2250738585072014e-308)) ==
+        "x-2.2250738585072014e-308");  // the longest shortest form fits
 }

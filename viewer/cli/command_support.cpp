@@ -142,16 +142,13 @@ int write_output(const std::string& command, const std::string& text, std::ostre
   return 1;
 }
 
-void append_csv_number(std::string& text, double v) {
-  char buffer[32];  // the longest shortest form, "-2.2250738585072014e-308", is 24
-  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, v);
-  text.append(buffer, r.ptr);
+char* put_csv_number(char* at, double v) {
+  return std::to_chars(at, at + kCsvNumberMax, v).ptr;
 }
 
 std::string csv_number(double v) {
-  std::string text;
-  append_csv_number(text, v);
-  return text;
+  char buffer[kCsvNumberMax];
+  return std::string(buffer, put_csv_number(buffer, v));
 }
 
 std::string option_for(const std::string& parameter) {

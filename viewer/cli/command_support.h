@@ -2,6 +2,7 @@
 // mapping of exceptions to messages and exit codes (2 bad input, 1 failed computation).
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <ostream>
@@ -58,8 +59,10 @@ int write_output(const std::string& command, const std::string& text, std::ostre
 // A CSV number: the shortest text that reads back as the same double (std::to_chars:
 // "0.1", "1e-05", "inf", "nan").
 std::string csv_number(double v);
-// The same, appended to `text` (no allocation per number, for long tables).
-void append_csv_number(std::string& text, double v);
+// The same, written at `at`, which has room for kCsvNumberMax characters; returns the end.
+// The longest shortest form is 24 characters, "-2.2250738585072014e-308".
+constexpr std::size_t kCsvNumberMax = 32;
+char* put_csv_number(char* at, double v);
 
 // The option that sets a core parameter, for messages ("sigma_s" -> "--sigma-s").
 std::string option_for(const std::string& parameter);

@@ -1,11 +1,14 @@
 #include "command_tables.h"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <sstream>
 
 #include "arguments.h"
 #include "command_support.h"
+#include "numerics/parallel_for.h"
 
 namespace sss::cli {
 
@@ -45,24 +48,47 @@ void CommandTable::add_texts(std::string name, std::vector<std::string> values) 
   columns.push_back(std::move(c));
 }
 
-std::string csv_text(const CommandTable& table) {
-  std::string text;
-  for (const MetaLine& m : table.meta) text.append("# ").append(m.text).append(1, '\n');
+void write_csv(const CommandTable& table, std::ostream& out) {
+  std::string head;
+  for (const MetaLine& m : table.meta) head.append("# ").append(m.text).push_back('\n');
   for (std::size_t k = 0; k < table.columns.size(); ++k)
-    text.append(k ? "," : "").append(table.columns[k].name);
-  text.append(1, '\n');
-  const std::size_t rows = table.rows();
-  text.reserve(text.size() + rows * table.columns.size() * 24);  // 24: the longest number
-  for (std::size_t i = 0; i < rows; ++i) {
-    for (std::size_t k = 0; k < table.columns.size(); ++k) {
-      const TableColumn& c = table.columns[k];
-      if (k) text.append(1, ',');
-      if (c.is_text) text.append(c.texts[i]);
-      else if (!(c.nan_empty && std::isnan(c.numbers[i]))) append_csv_number(text, c.numbers[i]);
-    }
-    text.append(1, '\n');
+    head.append(k ? "," : "").append(table.columns[k].name);
+  head.push_back('\n');
+  out << head;
+  // The rows in blocks, formatted on every hardware thread (the shortest form costs ~70 ns
+  // a number, most of a long profile's time) and written in order. Each cell takes at most
+  // kCsvNumberMax characters or its column's longest word, then ',' or '\n'.
+  std::size_t row_max = 0;
+  for (const TableColumn& c : table.columns) {
+    std::size_t cell = kCsvNumberMax;
+    for (const std::string& t : c.texts) cell = std::max(cell, t.size());
+    row_max += cell + 1;
   }
-  return text;
+  constexpr std::size_t kBlockRows = 512, kBlocksPerRound = 8;  // ~1 MB in flight
+  std::vector<std::unique_ptr<char[]>> blocks(kBlocksPerRound);   // not zeroed: written first
+  std::vector<std::size_t> used(kBlocksPerRound);
+  const std::size_t rows = table.rows();
+  for (std::size_t round = 0; round < rows; round += kBlockRows * kBlocksPerRound) {
+    const std::size_t n_blocks =
+        std::min(kBlocksPerRound, (rows - round + kBlockRows - 1) / kBlockRows);
+    parallel_for(n_blocks, [&](std::size_t b) {
+      const std::size_t first = round + b * kBlockRows;
+      const std::size_t last = std::min(rows, first + kBlockRows);
+      if (!blocks[b]) blocks[b].reset(new char[kBlockRows * row_max]);
+      char* const begin = blocks[b].get();
+      char* p = begin;
+      for (std::size_t i = first; i < last; ++i) {
+        for (const TableColumn& c : table.columns) {
+          if (c.is_text) p = std::copy(c.texts[i].begin(), c.texts[i].end(), p);
+          else if (!(c.nan_empty && std::isnan(c.numbers[i]))) p = put_csv_number(p, c.numbers[i]);
+          *p++ = ',';
+        }
+        p[-1] = '\n';
+      }
+      used[b] = static_cast<std::size_t>(p - begin);
+    });
+    for (std::size_t b = 0; b < n_blocks; ++b) out.write(blocks[b].get(), used[b]);
+  }
 }
 
 CommandTable table_head(const std::string& title, const std::string& command,
@@ -115,7 +141,14 @@ int run_table_command(const std::string& command, const char* help,
       return 0;
     }
     context.log = &err;
-    return write_output(command, csv_text(table(args, a, context)), out, err);
+    // The table is complete before the first byte is written: bad input or a failed
+    // computation prints nothing on stdout.
+    const CommandTable t = table(args, a, context);
+    write_csv(t, out);
+    out.flush();
+    if (out) return 0;
+    err << "sss-explorer " << command << ": cannot write the output\n";
+    return 1;
   });
 }
 

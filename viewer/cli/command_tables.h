@@ -55,7 +55,7 @@ struct CommandTable {
 };
 
 // The CSV: "# " + each meta line, the header, one row per sample.
-std::string csv_text(const CommandTable& table);
+void write_csv(const CommandTable& table, std::ostream& out);
 
 // The lines `profile` and `lit` begin with: the title, the command, the medium and derived
 // quantities, the model (unless the paper's), the renderer columns.
