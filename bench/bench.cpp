@@ -9,7 +9,7 @@
 // With --readme FILE it rewrites the sections between <!-- NAME:begin --> and
 // <!-- NAME:end --> for NAME = core-bench, core-accuracy, opencl-bench, ui-latency, mc-bench,
 // lit-bench, lit-accuracy, model-bench, renderer-bench, process-bench (whole-process
-// timings against the scipy peer, bench/process_bench.cpp; alone with --only process).
+// timings against the scipy peer, by sss-process-bench; alone with --only process).
 // Speed against error, with the naive baseline, is `sss-explorer bench`.
 #include <algorithm>
 #include <chrono>
@@ -38,7 +38,6 @@
 #include "opencl_mc.h"
 #include "monte_carlo.h"
 #include <thread>
-#include "process_bench.h"
 #include "readme_section.h"
 #include "dipole.h"
 #include "geometry.h"
@@ -670,6 +669,21 @@ std::string lit_accuracy_table() {
   return md.str();
 }
 
+// The whole-process table: sss-process-bench's output (a small process of its own, so that
+// its children's peak RSS is theirs, not this one's).
+std::string process_table(int runs) {
+  const std::string command = std::string(SSS_PROCESS_BENCH_BINARY) + " --runs " + std::to_string(runs);
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string md;
+  char buffer[4096];
+  while (pipe && std::fgets(buffer, sizeof buffer, pipe)) md += buffer;
+  if (!pipe || pclose(pipe) != 0) {
+    std::fprintf(stderr, "sss-bench: %s failed\n", command.c_str());
+    std::exit(1);
+  }
+  return md;
+}
+
 // Replaces each (name, body) section of the README; false, with a message, when a
 // section's markers are missing (then nothing is written).
 bool rewrite_readme(const std::string& readme,
@@ -706,8 +720,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const std::string process_md =
-      sss::bench::process_table(SSS_EXPLORER_BINARY, SSS_PYTHON, SSS_SCIPY_PEER, runs);
+  const std::string process_md = process_table(runs);
   std::fputs(process_md.c_str(), stdout);
   if (process_only) return readme.empty() || rewrite_readme(readme, {{"process-bench", process_md}}) ? 0 : 1;
   const double peak = fma_peak_gflops();

@@ -1,4 +1,3 @@
-#include "process_bench.h"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -12,11 +11,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
 extern char** environ;
 
+// Whole-process timings: sss-explorer as a script calls it (start-up, compute, CSV, exit)
+// beside the scipy peer (bench/scipy_peer.py) in a warm interpreter: `--help`, and
+// `profile` at 1024, 16384 and 65536 samples over the whole sphere for Skin1 red at three
+// radii, with the issue's targets.
 namespace sss::bench {
 namespace {
 
@@ -105,25 +109,39 @@ PeerTiming run_peer(const std::string& python, const std::string& script, double
   return {json_number(json, "compute_ms"), json_number(json, "csv_ms"), json_number(json, "total_ms")};
 }
 
-}  // namespace
+// This process's own peak RSS (VmHWM), MB: a child's peak RSS counts it too, since
+// posix_spawn's child shares this memory until it execs.
+double own_peak_rss_mb() {
+  FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return 0;
+  char line[256];
+  double kb = 0;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "VmHWM: %lf kB", &kb) == 1) break;
+  std::fclose(f);
+  return kb / 1024.0;
+}
 
 std::string process_table(const std::string& explorer, const std::string& python,
                           const std::string& peer_script, int runs) {
   std::string md;
-  char line[512];
+  char line[768];
   const ProcessRun help = median_process({explorer, "--help"}, runs);
   const ProcessRun start = median_process({python, "-c", "import numpy, scipy.special"},
                                           std::max(3, runs / 3));
   std::snprintf(line, sizeof line,
-                "Whole processes, started with posix_spawn, stdout read to the end through a "
-                "pipe; medians. `sss-explorer --help`: %.1f ms, %.0f MB peak RSS (%d runs). For "
-                "scale, the interpreter the peer needs, `python3 -c 'import numpy, "
-                "scipy.special'`: %.0f ms, %.0f MB.\n\n",
-                help.wall_ms, help.max_rss_mb, runs, start.wall_ms, start.max_rss_mb);
+                "Whole processes, started with posix_spawn by `sss-process-bench`, stdout read "
+                "to the end through a pipe; medians. Peak RSS is the child's (wait4), which "
+                "counts the launcher's %.1f MB it starts from. `sss-explorer --help`: %.1f ms, "
+                "%.1f MB peak RSS (%d runs). For scale, the interpreter the peer needs, "
+                "`python3 -c 'import numpy, scipy.special'`: %.0f ms, %.0f MB.\n\n",
+                own_peak_rss_mb(), help.wall_ms, help.max_rss_mb, runs, start.wall_ms,
+                start.max_rss_mb);
   md += line;
   md += "`sss-explorer profile --sigma-s 0.74 --sigma-a 0.032 --radius R0 --samples N "
         "--max-distance πR0` (Skin1 red, the whole sphere) against the scipy peer's compute "
-        "and CSV (`np.savetxt`) alone, in a warm interpreter, same parameters. Targets "
+        "and CSV (`np.savetxt`), in a warm interpreter, same parameters: compute and CSV "
+        "each timed alone, total the two in one run, each a median of its own. Targets "
         "(issue 14): not slower than the peer at 1024 samples, 5× faster at 16,384.\n\n";
   md += "| samples | R0 (mm) | sss-explorer process (ms) | peak RSS (MB) | CSV (MB) | peer compute "
         "(ms) | peer CSV (ms) | peer total (ms) | peer / process | target |\n";
@@ -144,7 +162,7 @@ std::string process_table(const std::string& explorer, const std::string& python
                            : samples == 16384 ? (ratio >= 5 ? "≥ 5: met" : "≥ 5: **missed**")
                                               : "";
       std::snprintf(line, sizeof line,
-                    "| %d | %g | %.1f | %.0f | %.1f | %.1f | %.1f | %.1f | %.1f× | %s |\n", samples,
+                    "| %d | %g | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f× | %s |\n", samples,
                     radius, p.wall_ms, p.max_rss_mb, static_cast<double>(p.stdout_bytes) / 1e6,
                     peer.compute_ms, peer.csv_ms, peer.total_ms, ratio, target);
       md += line;
@@ -153,4 +171,25 @@ std::string process_table(const std::string& explorer, const std::string& python
   return md;
 }
 
+}  // namespace
 }  // namespace sss::bench
+
+// sss-process-bench [--runs N]: the table on stdout (sss-bench puts it into the README). A
+// process of its own, small, so that the children's peak RSS is theirs.
+int main(int argc, char** argv) {
+  int runs = 21;
+  if (argc == 3 && !std::strcmp(argv[1], "--runs")) runs = std::max(3, std::atoi(argv[2]));
+  else if (argc != 1) {
+    std::fprintf(stderr, "usage: sss-process-bench [--runs N]\n");
+    return 2;
+  }
+  try {
+    std::fputs(sss::bench::process_table(SSS_EXPLORER_BINARY, SSS_PYTHON, SSS_SCIPY_PEER, runs)
+                   .c_str(),
+               stdout);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sss-process-bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
