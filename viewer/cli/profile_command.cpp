@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include "arguments.h"
 #include "command_support.h"
@@ -154,8 +155,9 @@ ResolvedProfile resolve(const Arguments& a) {
   return r;
 }
 
+// Takes the profile's columns over (a long profile's are megabytes).
 CommandTable make_table(const std::vector<std::string>& args, const ResolvedProfile& r,
-                        const Profile& p, const std::vector<NamedColumn>& renderer) {
+                        Profile&& p, std::vector<NamedColumn>&& renderer) {
   CommandTable t = table_head(
       "sss-explorer profile: exact diffusion solution on a sphere (arXiv 1010.2623)"
       " beside the dipole [JMLH01]",
@@ -172,14 +174,14 @@ CommandTable make_table(const std::vector<std::string>& args, const ResolvedProf
   series << ", converged=" << (p.converged ? "yes" : "NO");
   t.add("series", series.str());
   std::vector<std::string> status = add_below_error(t, p.exact, p.exact_error);
-  t.add_numbers("distance_mm", p.distance_mm);
-  t.add_numbers("exact", p.exact);
-  t.add_numbers("dipole", p.dipole);
-  t.add_numbers("planar_dipole", p.planar_dipole);
-  t.add_numbers("chord_dipole", p.chord_dipole);
-  t.add_numbers("exact_error", p.exact_error);
+  t.add_numbers("distance_mm", std::move(p.distance_mm));
+  t.add_numbers("exact", std::move(p.exact));
+  t.add_numbers("dipole", std::move(p.dipole));
+  t.add_numbers("planar_dipole", std::move(p.planar_dipole));
+  t.add_numbers("chord_dipole", std::move(p.chord_dipole));
+  t.add_numbers("exact_error", std::move(p.exact_error));
   t.add_texts("exact_status", std::move(status));
-  for (const NamedColumn& c : renderer) t.add_numbers(c.name, c.values);
+  for (NamedColumn& c : renderer) t.add_numbers(c.name, std::move(c.values));
   return t;
 }
 
@@ -198,16 +200,16 @@ CommandTable profile_table(const std::vector<std::string>& args, const Arguments
   ResolvedProfile r = resolve(a);
   r.options.cancel = context.cancel;
   const auto summer = choose_summer("profile", r.backend, context);
-  const Profile p = sphere_profiles({r.medium.medium}, r.medium.radius_mm, r.distances,
-                                    r.options, summer.get())
-                        .front();
+  Profile p = std::move(sphere_profiles({r.medium.medium}, r.medium.radius_mm, r.distances,
+                                        r.options, summer.get())
+                            .front());
   if (!p.converged)
     throw ComputationError("the series did not converge within " + std::to_string(p.terms) +
                            " terms (tail bound " + format_number(p.truncation_bound) +
                            " mm^-2)");
-  const std::vector<NamedColumn> renderer = renderer_pencil_columns(
+  std::vector<NamedColumn> renderer = renderer_pencil_columns(
       r.medium.medium, r.medium.radius_mm, r.distances, r.renderer);
-  CommandTable t = make_table(args, r, p, renderer);
+  CommandTable t = make_table(args, r, std::move(p), std::move(renderer));
   t.fell_back = r.backend.backend == "opencl" && !summer;
   return t;
 }
