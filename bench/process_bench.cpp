@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <stdexcept>
 #include <vector>
 
@@ -69,11 +70,17 @@ ProcessRun run_process(const std::vector<std::string>& argv) {
   return r;
 }
 
-// Median wall time and RSS of `runs` runs, after one unmeasured run (page cache warm).
-ProcessRun median_process(const std::vector<std::string>& argv, int runs) {
+// Median wall time and RSS of `runs` runs, after one unmeasured run (page cache warm);
+// with `between`, half the runs before it and half after, so that the median brackets
+// whatever `between` measures on a machine whose speed drifts.
+ProcessRun median_process(const std::vector<std::string>& argv, int runs,
+                          const std::function<void()>& between = {}) {
   run_process(argv);
   std::vector<ProcessRun> all;
-  for (int i = 0; i < runs; ++i) all.push_back(run_process(argv));
+  for (int i = 0; i < runs; ++i) {
+    if (between && i == runs / 2) between();
+    all.push_back(run_process(argv));
+  }
   std::sort(all.begin(), all.end(),
             [](const ProcessRun& a, const ProcessRun& b) { return a.wall_ms < b.wall_ms; });
   return all[all.size() / 2];
@@ -131,7 +138,8 @@ std::string process_table(const std::string& explorer, const std::string& python
                                           std::max(3, runs / 3));
   std::snprintf(line, sizeof line,
                 "Whole processes, started with posix_spawn by `sss-process-bench`, stdout read "
-                "to the end through a pipe; medians. Peak RSS is the child's (wait4), which "
+                "to the end through a pipe; medians, half of each profile's runs before its peer's "
+                "and half after. Peak RSS is the child's (wait4), which "
                 "counts the launcher's %.1f MB it starts from. `sss-explorer --help`: %.1f ms, "
                 "%.1f MB peak RSS (%d runs). For scale, the interpreter the peer needs, "
                 "`python3 -c 'import numpy, scipy.special'`: %.0f ms, %.0f MB.\n\n",
@@ -147,16 +155,17 @@ std::string process_table(const std::string& explorer, const std::string& python
         "(ms) | peer CSV (ms) | peer total (ms) | peer / process | target |\n";
   md += "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (int samples : {1024, 16384, 65536}) {
-    const int process_runs = samples >= 65536 ? std::max(3, runs / 4) : samples > 1024 ? std::max(5, runs / 2) : runs;
+    const int process_runs = samples >= 65536 ? std::max(4, runs / 4) : samples > 1024 ? std::max(6, runs / 2) : runs;
     const int peer_runs = samples >= 65536 ? 3 : samples > 1024 ? 7 : 20;
     for (double radius : {1.5, 10.0, 100.0}) {
       const std::string max_distance = number_text(M_PI * radius);
+      PeerTiming peer;
       const ProcessRun p = median_process(
           {explorer, "profile", "--sigma-s", "0.74", "--sigma-a", "0.032", "--eta", "1.3",
            "--radius", number_text(radius), "--samples", std::to_string(samples),
            "--max-distance", max_distance},
-          process_runs);
-      const PeerTiming peer = run_peer(python, peer_script, radius, samples, max_distance, peer_runs);
+          process_runs,
+          [&] { peer = run_peer(python, peer_script, radius, samples, max_distance, peer_runs); });
       const double ratio = peer.total_ms / p.wall_ms;
       const char* target = samples == 1024    ? (ratio >= 1 ? "≥ 1: met" : "≥ 1: **missed**")
                            : samples == 16384 ? (ratio >= 5 ? "≥ 5: met" : "≥ 5: **missed**")
