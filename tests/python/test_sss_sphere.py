@@ -89,8 +89,8 @@ def test_profile_matches_the_command_line():
 
 
 def test_a_long_profile_matches_row_for_row():
-    # 20,001 rows: the CSV is formatted in blocks of 512 rows on several threads, rounds of 8
-    # blocks (viewer/cli/command_tables.cpp); every row must come out once, in order.
+    # 20,001 rows: the CSV is formatted in blocks of 512 rows on several threads, 16 in flight
+    # (viewer/cli/command_tables.cpp); every row must come out once, in order.
     kw = dict(material="Skin1", channel="g", radius=3, samples=20001, max_distance=9)
     res = sss_sphere.profile(**kw)
     meta, columns = run_cli("profile", **kw)

@@ -1,14 +1,17 @@
 #include "command_tables.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <memory>
+#include <condition_variable>
 #include <cstdio>
+#include <memory>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "arguments.h"
 #include "command_support.h"
-#include "numerics/parallel_for.h"
 
 namespace sss::cli {
 
@@ -55,8 +58,9 @@ void write_csv(const CommandTable& table, std::ostream& out) {
     head.append(k ? "," : "").append(table.columns[k].name);
   head.push_back('\n');
   out << head;
-  // The rows in blocks, formatted on every hardware thread (the shortest form costs ~70 ns
-  // a number, most of a long profile's time) and written in order. Each cell takes at most
+  // The rows in blocks of kBlockRows: formatted on every hardware thread (the shortest form
+  // costs ~80 ns a number, most of a long profile's time) while this thread writes the
+  // finished ones in order, at most kRing blocks in flight. Each cell takes at most
   // kCsvNumberMax characters or its column's longest word, then ',' or '\n'.
   std::size_t row_max = 0;
   for (const TableColumn& c : table.columns) {
@@ -64,31 +68,62 @@ void write_csv(const CommandTable& table, std::ostream& out) {
     for (const std::string& t : c.texts) cell = std::max(cell, t.size());
     row_max += cell + 1;
   }
-  constexpr std::size_t kBlockRows = 512, kBlocksPerRound = 8;  // ~1 MB in flight
-  std::vector<std::unique_ptr<char[]>> blocks(kBlocksPerRound);   // not zeroed: written first
-  std::vector<std::size_t> used(kBlocksPerRound);
-  const std::size_t rows = table.rows();
-  for (std::size_t round = 0; round < rows; round += kBlockRows * kBlocksPerRound) {
-    const std::size_t n_blocks =
-        std::min(kBlocksPerRound, (rows - round + kBlockRows - 1) / kBlockRows);
-    parallel_for(n_blocks, [&](std::size_t b) {
-      const std::size_t first = round + b * kBlockRows;
-      const std::size_t last = std::min(rows, first + kBlockRows);
-      if (!blocks[b]) blocks[b].reset(new char[kBlockRows * row_max]);
-      char* const begin = blocks[b].get();
-      char* p = begin;
-      for (std::size_t i = first; i < last; ++i) {
-        for (const TableColumn& c : table.columns) {
-          if (c.is_text) p = std::copy(c.texts[i].begin(), c.texts[i].end(), p);
-          else if (!(c.nan_empty && std::isnan(c.numbers[i]))) p = put_csv_number(p, c.numbers[i]);
-          *p++ = ',';
-        }
-        p[-1] = '\n';
+  constexpr std::size_t kBlockRows = 512, kRing = 16;
+  const std::size_t rows = table.rows(), n_blocks = (rows + kBlockRows - 1) / kBlockRows;
+  std::vector<std::unique_ptr<char[]>> ring(std::min(kRing, n_blocks));  // not zeroed
+  for (auto& buffer : ring) buffer.reset(new char[kBlockRows * row_max]);
+  std::vector<std::size_t> used(ring.size()), formatted(ring.size(), n_blocks);
+  auto format = [&](std::size_t block) {
+    char* const begin = ring[block % ring.size()].get();
+    char* p = begin;
+    for (std::size_t i = block * kBlockRows, last = std::min(rows, i + kBlockRows); i < last; ++i) {
+      for (const TableColumn& c : table.columns) {
+        if (c.is_text) p = std::copy(c.texts[i].begin(), c.texts[i].end(), p);
+        else if (!(c.nan_empty && std::isnan(c.numbers[i]))) p = put_csv_number(p, c.numbers[i]);
+        *p++ = ',';
       }
-      used[b] = static_cast<std::size_t>(p - begin);
-    });
-    for (std::size_t b = 0; b < n_blocks; ++b) out.write(blocks[b].get(), used[b]);
+      p[-1] = '\n';
+    }
+    used[block % ring.size()] = static_cast<std::size_t>(p - begin);
+  };
+  if (n_blocks <= 1) {
+    for (std::size_t b = 0; b < n_blocks; ++b) format(b), out.write(ring[0].get(), used[0]);
+    return;
   }
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::size_t written = 0;  // blocks written so far
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t b; (b = next.fetch_add(1)) < n_blocks;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        changed.wait(lock, [&] { return b < written + ring.size(); });  // its slot is free
+      }
+      format(b);
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        formatted[b % ring.size()] = b;
+      }
+      changed.notify_all();
+    }
+  };
+  std::vector<std::thread> workers;
+  for (unsigned t = 0; t < std::max(1u, std::thread::hardware_concurrency()); ++t)
+    workers.emplace_back(work);
+  for (std::size_t b = 0; b < n_blocks; ++b) {
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      changed.wait(lock, [&] { return formatted[b % ring.size()] == b; });
+    }
+    out.write(ring[b % ring.size()].get(), static_cast<std::streamsize>(used[b % ring.size()]));
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      written = b + 1;
+    }
+    changed.notify_all();
+  }
+  for (std::thread& t : workers) t.join();
 }
 
 CommandTable table_head(const std::string& title, const std::string& command,
