@@ -263,12 +263,20 @@ std::vector<RendererColumn> renderer_columns(const std::vector<RendererModel>& m
   return out;
 }
 
-RendererMedium renderer_medium(const Medium& medium) {
+RendererMedium renderer_medium(const Medium& medium, bool with_burley_albedo) {
   RendererMedium m;
   m.medium = medium;
   m.quantities = derive(medium);
-  m.burley_albedo = pbd_total_reflectance(medium);
+  m.burley_albedo = with_burley_albedo ? pbd_total_reflectance(medium) : NAN;
   return m;
+}
+
+bool uses_burley_albedo(const std::vector<RendererColumn>& columns) {
+  for (RendererColumn c : columns)
+    if (c == RendererColumn::burley || c == RendererColumn::burley_diffuse ||
+        c == RendererColumn::burley_dmfp)
+      return true;
+  return false;
 }
 
 double renderer_pencil(const RendererMedium& m, RendererColumn c, double radius_mm,
@@ -296,7 +304,7 @@ std::vector<NamedColumn> renderer_pencil_columns(const Medium& medium, double ra
   validate_distances(medium, radius_mm, distances_mm);
   std::vector<NamedColumn> out;
   if (columns.empty()) return out;
-  const RendererMedium m = renderer_medium(medium);
+  const RendererMedium m = renderer_medium(medium, uses_burley_albedo(columns));
   for (RendererColumn c : columns) {
     NamedColumn col{c, renderer_column_name(c), std::vector<double>(distances_mm.size())};
     for (std::size_t i = 0; i < distances_mm.size(); ++i)

@@ -58,9 +58,13 @@ std::vector<RendererColumn> renderer_columns(const std::vector<RendererModel>& m
 struct RendererMedium {
   Medium medium;
   MediumQuantities quantities;
-  double burley_albedo = 0;  // A = ρ_eff
+  double burley_albedo = 0;  // A = ρ_eff; NaN when not asked for
 };
-RendererMedium renderer_medium(const Medium& medium);  // validates
+// Validates. ρ_eff is an adaptive integral (~5–8 ms): with_burley_albedo false leaves it
+// out for columns that do not need it (uses_burley_albedo).
+RendererMedium renderer_medium(const Medium& medium, bool with_burley_albedo = true);
+// Whether normalized diffusion is among `columns` (its A is ρ_eff).
+bool uses_burley_albedo(const std::vector<RendererColumn>& columns);
 
 struct NamedColumn {
   RendererColumn column;

@@ -170,3 +170,21 @@ TEST_CASE("renderer columns refuse what the sphere refuses", "[renderer][models]
   CHECK_THROWS_AS(renderer_lit_columns(kPaper, 10, {181}, cols), ParameterError);
   CHECK_THROWS_AS(renderer_lit_columns({1, -1, 1.3}, 10, {0}, cols), ParameterError);
 }
+
+TEST_CASE("pencil columns compute pbrt's rho_eff only for normalized diffusion, which needs it",
+          "[renderer][models]") {
+  using C = RendererColumn;
+  CHECK(!uses_burley_albedo({C::pbd, C::pbd_multiple, C::directional_dipole}));
+  CHECK(uses_burley_albedo({C::pbd, C::burley_dmfp}));
+  CHECK(std::isnan(renderer_medium(kPaper, false).burley_albedo));
+  // The other models do not read A: their columns are the same bits without it.
+  const RendererMedium with = renderer_medium(kPaper), without = renderer_medium(kPaper, false);
+  for (C c : {C::pbd, C::pbd_multiple, C::directional_dipole})
+    for (double s : {0.0, 0.5, 3.0, 12.0}) {
+      INFO(renderer_column_name(c) << " at s = " << s);
+      CHECK(renderer_pencil(with, c, 10.0, s) == renderer_pencil(without, c, 10.0, s));
+    }
+  const auto columns = renderer_pencil_columns(kPaper, 10.0, {0.5, 3.0}, {C::pbd, C::burley});
+  REQUIRE(columns.size() == 2);
+  CHECK(columns[1].values[0] == renderer_pencil(with, C::burley, 10.0, 0.5));
+}
