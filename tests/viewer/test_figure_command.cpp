@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "viewer/cli_run.h"
 #include "app/figure_launch.h"
 #include "cli/commands.h"
 #include "png_file.h"
@@ -18,16 +19,8 @@ using namespace sss;
 
 namespace {
 
-struct Run {
-  int status;
-  std::string out, err;
-};
-
-Run run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int status = cli::run(args, out, err);
-  return {status, out.str(), err.str()};
-}
+using testing::Run;
+Run run(const std::vector<std::string>& args) { return testing::run_cli(args); }
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path);

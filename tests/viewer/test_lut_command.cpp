@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "viewer/cli_run.h"
 #include "cli/arguments.h"
 #include "cli/commands.h"
 #include "lighting/preintegrated_lut.h"
@@ -21,16 +22,8 @@ using namespace sss;
 
 namespace {
 
-struct Run {
-  int status;
-  std::string out, err;
-};
-
-Run run_cli(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int status = cli::run(args, out, err);
-  return {status, out.str(), err.str()};
-}
+using testing::Run;
+using testing::run_cli;
 
 std::string output_path(const std::string& name) {
   const std::string path = std::string(SSS_TEST_OUTPUT_DIR) + "/" + name;

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "viewer/cli_run.h"
 #include "cli/arguments.h"
 #include "cli/commands.h"
 #include "reference_table.h"
@@ -17,18 +18,9 @@ using namespace sss;
 
 namespace {
 
-struct Run {
-  int status;
-  std::string out, err;
-};
-
-Run run_profile(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  std::vector<std::string> all = {"profile"};
-  all.insert(all.end(), args.begin(), args.end());
-  const int status = cli::run(all, out, err);
-  return {status, out.str(), err.str()};
-}
+using testing::Run;
+using testing::run_command;
+Run run_profile(const std::vector<std::string>& args) { return run_command("profile", args); }
 
 struct Csv {
   std::vector<std::string> comments;
@@ -252,13 +244,6 @@ TEST_CASE("sweep: a coarse grid over the domain passes every check", "[cli][swee
 
 namespace {
 
-Run run_command(const std::string& command, const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  std::vector<std::string> all = {command};
-  all.insert(all.end(), args.begin(), args.end());
-  const int status = cli::run(all, out, err);
-  return {status, out.str(), err.str()};
-}
 
 // Everything after the line that echoes the command (which differs by the options).
 std::string after_command_line(const std::string& out, const std::string& echo) {

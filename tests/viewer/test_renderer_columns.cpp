@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "viewer/cli_run.h"
 #include "cli/arguments.h"
 #include "cli/commands.h"
 #include "monte_carlo.h"
@@ -16,16 +17,8 @@ using namespace sss;
 
 namespace {
 
-struct Run {
-  int status;
-  std::string out, err;
-};
-
-Run run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int status = cli::run(args, out, err);
-  return {status, out.str(), err.str()};
-}
+using testing::Run;
+Run run(const std::vector<std::string>& args) { return testing::run_cli(args); }
 
 struct Table {
   std::vector<std::string> header;
