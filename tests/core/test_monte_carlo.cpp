@@ -11,6 +11,7 @@
 #include "cli/arguments.h"
 #include "cli/commands.h"
 #include "lighting/distant_light.h"
+#include "halfspace_reference.h"
 #include "lit_reference.h"
 #include "monte_carlo.h"
 #include "parameter_error.h"
@@ -200,25 +201,16 @@ TEST_CASE("Monte Carlo: half-space diffuse reflectance against radiative transpo
   // Chandrasekhar's plane albedo 1 − H(1)√(1−ϖ) for the matched boundary, and the
   // half-space coupled to an unpolarised Fresnel interface for η = 1.33, 1.4, 1.5, each
   // checked there against a discrete-ordinates solution. Diffuse only, as our `reflected`.
-  std::ifstream in(std::string(SSS_TEST_DATA_DIR) + "/halfspace_reference.csv");
-  REQUIRE(in);
   int checked = 0;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#' || line.rfind("albedo", 0) == 0) continue;
-    std::stringstream ss(line);
-    std::string albedo, eta, value, uncertainty;
-    std::getline(ss, albedo, ',');
-    std::getline(ss, eta, ',');
-    std::getline(ss, value, ',');
-    std::getline(ss, uncertainty, ',');
-    const double a = std::stod(albedo);
+  for (const test::HalfSpaceReflectance& ref : test::halfspace_reference()) {
+    const double a = ref.albedo;
     if (a != 0.5 && a != 0.9 && a != 0.99) continue;  // a low, a middle, a high albedo
-    const McOptions o = half_space(a, std::stod(eta), 100000);
+    const McOptions o = half_space(a, ref.eta, 100000);
     const McResult r = mc_estimate(o, mc_run_cpu(o));
-    INFO("albedo " << a << " eta " << eta << ": MC " << r.reflected.value << " +- "
-                   << r.reflected.standard_error << ", reference " << value);
-    CHECK(std::fabs(r.reflected.value - std::stod(value)) <=
-          kSigmas * r.reflected.standard_error + std::stod(uncertainty));
+    INFO("albedo " << a << " eta " << ref.eta << ": MC " << r.reflected.value << " +- "
+                   << r.reflected.standard_error << ", reference " << ref.total_diffuse_reflectance);
+    CHECK(std::fabs(r.reflected.value - ref.total_diffuse_reflectance) <=
+          kSigmas * r.reflected.standard_error + ref.uncertainty);
     ++checked;
   }
   CHECK(checked == 12);  // three albedos for each of four indices

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "halfspace_reference.h"
 #include "numerics/quadrature.h"
 #include "parameter_error.h"
 #include "renderer/photon_beam_diffusion.h"
@@ -249,19 +250,11 @@ TEST_CASE("pbd: rho_eff against radiative transport for the half-space",
   // with a mismatched boundary, where it is 1.4–5.5 % (albedo ≥ 0.9, η ≥ 1.33). The
   // bounds are the model's error (not numerics): above, within 15 %, and within 6 % for
   // ϖ ≥ 0.9, η ≥ 1.33.
-  std::ifstream in(std::string(SSS_TEST_DATA_DIR) + "/halfspace_reference.csv");
-  REQUIRE(in);
   int checked = 0;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#' || line.rfind("albedo", 0) == 0) continue;
-    std::stringstream ss(line);
-    std::string albedo, eta_s, value;
-    std::getline(ss, albedo, ',');
-    std::getline(ss, eta_s, ',');
-    std::getline(ss, value, ',');
-    const double a = std::stod(albedo), eta = std::stod(eta_s);
+  for (const test::HalfSpaceReflectance& ref : test::halfspace_reference()) {
+    const double a = ref.albedo, eta = ref.eta;
     const double r_sp = std::pow((eta - 1) / (eta + 1), 2);
-    const double transport = std::stod(value) / (1 - r_sp);
+    const double transport = ref.total_diffuse_reflectance / (1 - r_sp);
     const double pbd = pbd_total_reflectance(Medium{a, 1 - a, eta});
     const double excess = pbd / transport - 1;
     INFO("albedo " << a << " eta " << eta << ": PBD " << pbd << ", transport "
