@@ -62,6 +62,23 @@ OpenClEnumeration enumerate() {
   return e;
 }
 
+// Device `index` of `e`, or null with `why`: no device at all, no such index, or one on
+// which the probe could not create a context.
+cl_device_id usable_device(const OpenClEnumeration& e, int index, std::string* why) {
+  auto fail = [&](const std::string& reason) -> cl_device_id {
+    if (why) *why = reason;
+    return nullptr;
+  };
+  if (e.devices.empty()) return fail(e.error);
+  if (index < 0 || index >= static_cast<int>(e.devices.size()))
+    return fail("no OpenCL device " + std::to_string(index) + " (there are " +
+                std::to_string(e.devices.size()) + "; see `sss-explorer devices`)");
+  if (!e.devices[index].context_error.empty())
+    return fail("device " + std::to_string(index) + " (" + e.devices[index].name +
+                "): " + e.devices[index].context_error + " in the OpenCL probe");
+  return e.ids[index];
+}
+
 // One device's context, queue and compiled kernel, built once per process.
 struct DeviceRuntime {
   OpenClDevice info;
@@ -404,24 +421,7 @@ int resolve_opencl_device(int requested, std::string* why) {
 }
 
 void* opencl_device_handle(int index, std::string* why) {
-  const OpenClEnumeration e = enumerate();
-  if (e.devices.empty()) {
-    if (why) *why = e.error;
-    return nullptr;
-  }
-  if (index < 0 || index >= static_cast<int>(e.devices.size())) {
-    if (why)
-      *why = "no OpenCL device " + std::to_string(index) + " (there are " +
-             std::to_string(e.devices.size()) + "; see `sss-explorer devices`)";
-    return nullptr;
-  }
-  if (!e.devices[index].context_error.empty()) {
-    if (why)
-      *why = "device " + std::to_string(index) + " (" + e.devices[index].name +
-             "): " + e.devices[index].context_error + " in the OpenCL probe";
-    return nullptr;
-  }
-  return e.ids[index];
+  return usable_device(enumerate(), index, why);
 }
 
 std::unique_ptr<SeriesSummer> make_opencl_summer(const OpenClOptions& options,
@@ -452,13 +452,8 @@ std::unique_ptr<SeriesSummer> make_opencl_summer(const OpenClOptions& options,
     auto it = map.find(key);
     if (it == map.end()) {
       const OpenClEnumeration e = enumerate();
-      if (e.devices.empty()) return fail(e.error);
-      if (index >= static_cast<int>(e.devices.size()))
-        return fail("no OpenCL device " + std::to_string(index) + " (there are " +
-                    std::to_string(e.devices.size()) + "; see `sss-explorer devices`)");
-      if (!e.devices[index].context_error.empty())
-        return fail("device " + std::to_string(index) + " (" + e.devices[index].name +
-                    "): " + e.devices[index].context_error + " in the OpenCL probe");
+      std::string device_error;
+      if (!usable_device(e, index, &device_error)) return fail(device_error);
       if (options.precision == "double" && !e.devices[index].fp64)
         return fail("device " + std::to_string(index) + " (" + e.devices[index].name +
                     ") has no fp64 (cl_khr_fp64) for double precision");
