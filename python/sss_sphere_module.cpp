@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <charconv>
 #include <chrono>
 #include <cctype>
 #include <cstdint>
@@ -44,13 +43,6 @@ std::string keyword(const std::string& option) {  // "max-distance" -> "max_dist
   return k;
 }
 
-// A double as the shortest text that parses back to it ("0.1", "1e-05", "inf").
-std::string shortest(double v) {
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  return std::string(b, r.ptr);
-}
-
 [[noreturn]] void type_error(const std::string& message) {
   throw py::type_error(message);
 }
@@ -60,13 +52,13 @@ std::string scalar_text(py::handle v, const std::string& where) {
   if (py::isinstance<py::array>(v)) return scalar_text(v.attr("item")(), where);  // 0-d
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
   if (PyBool_Check(v.ptr())) type_error(where + " must be a number or a string, not bool");
-  if (PyFloat_Check(v.ptr())) return shortest(PyFloat_AsDouble(v.ptr()));
+  if (PyFloat_Check(v.ptr())) return csv_number(PyFloat_AsDouble(v.ptr()));  // shortest, exact
   if (PyIndex_Check(v.ptr())) {
     const auto i = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
     if (!i) throw py::error_already_set();
     return py::str(i);
   }
-  if (py::hasattr(v, "__float__")) return shortest(py::float_(py::reinterpret_borrow<py::object>(v)));
+  if (py::hasattr(v, "__float__")) return csv_number(py::float_(py::reinterpret_borrow<py::object>(v)));
   type_error(where + " must be a number or a string, not " +
              std::string(py::str(py::type::handle_of(v).attr("__name__"))));
 }
