@@ -109,10 +109,13 @@ void ExplorerApp::resolve_backend() {
   }
   auto_backend_ = params.backend;
   auto_device_ = params.device;
-  if (!probe->ok && log && logged_fallback_ != probe->error) {
-    *log << "sss-explorer: OpenCL unavailable: " << probe->error << "; computing on the CPU\n";
-    logged_fallback_ = probe->error;
-  }
+  if (!probe->ok) note_opencl_unavailable(probe->error);
+}
+
+void ExplorerApp::note_opencl_unavailable(const std::string& why) {
+  if (!log || logged_fallback_ == why) return;
+  *log << "sss-explorer: OpenCL unavailable: " << why << "; computing on the CPU\n";
+  logged_fallback_ = why;
 }
 
 std::string ExplorerApp::status_line() const {
@@ -147,11 +150,7 @@ void ExplorerApp::adopt(ComputeResult result) {
     return;
   }
   if (result.params.backend == -1 && params.backend == 0) result.params.backend = 0;  // as above
-  if (!result.opencl_fallback.empty() && log && logged_fallback_ != result.opencl_fallback) {
-    *log << "sss-explorer: OpenCL unavailable: " << result.opencl_fallback
-         << "; computing on the CPU\n";
-    logged_fallback_ = result.opencl_fallback;
-  }
+  if (!result.opencl_fallback.empty()) note_opencl_unavailable(result.opencl_fallback);
   status_.error.clear();
   status_.preview = result.preview;
   status_.summary = result.summary;

@@ -79,6 +79,7 @@ class ExplorerApp {
 
  private:
   void resolve_backend();  // the automatic backend, once the probe has answered
+  void note_opencl_unavailable(const std::string& why);  // once per reason, on `log`
   void request(bool preview);
   void adopt(ComputeResult result);
   void update_monte_carlo();
