@@ -86,8 +86,8 @@ void write_csv(const CommandTable& table, std::ostream& out) {
     }
     used[block % ring.size()] = static_cast<std::size_t>(p - begin);
   };
-  if (n_blocks <= 1) {
-    for (std::size_t b = 0; b < n_blocks; ++b) format(b), out.write(ring[0].get(), used[0]);
+  if (n_blocks <= 1) {  // one block: no threads
+    if (n_blocks == 1) format(0), out.write(ring[0].get(), static_cast<std::streamsize>(used[0]));
     return;
   }
   std::mutex mutex;

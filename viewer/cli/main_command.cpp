@@ -5,9 +5,7 @@
 #include <dlfcn.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdlib>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -118,16 +116,23 @@ const std::vector<Command>* rendering_command_table(std::string* why) {
   return g_rendering_commands;
 }
 
-// The command `name` (null when unknown or its module cannot be loaded, with `why`).
-const Command* find_command(const std::string& name, std::string* why) {
+const Command* computing_command(const std::string& name) {
   for (const Command& c : computing_commands())
     if (name == c.name) return &c;
-  const bool rendering =
-      name == "window" || std::any_of(std::begin(kCommandNames), std::end(kCommandNames),
-                                      [&](const CommandName& c) {
-                                        return c.rendering && name == c.name;
-                                      });
-  if (!rendering) return nullptr;
+  return nullptr;
+}
+
+bool is_rendering_command(const std::string& name) {
+  if (name == "window") return true;
+  for (const CommandName& c : kCommandNames)
+    if (c.rendering && name == c.name) return true;
+  return false;
+}
+
+// The command `name` (null when unknown or its module cannot be loaded, with `why`).
+const Command* find_command(const std::string& name, std::string* why) {
+  if (const Command* c = computing_command(name)) return c;
+  if (!is_rendering_command(name)) return nullptr;
   const std::vector<Command>* table = rendering_command_table(why);
   if (!table) return nullptr;
   for (const Command& c : *table)
@@ -140,12 +145,8 @@ const Command* find_command(const std::string& name, std::string* why) {
 std::string command_names(bool with_help_only) {
   std::string names;
   for (const CommandName& c : kCommandNames) {
-    const bool manual = c.rendering || std::any_of(computing_commands().begin(),
-                                                   computing_commands().end(),
-                                                   [&](const Command& k) {
-                                                     return k.help && k.name == std::string(c.name);
-                                                   });
-    if (with_help_only && !manual) continue;
+    const Command* computing = computing_command(c.name);
+    if (with_help_only && !c.rendering && !(computing && computing->help)) continue;
     names += (names.empty() ? "" : ", ") + std::string(c.name);
   }
   return names;
