@@ -17,6 +17,7 @@ add_executable(sss-tests
   core/test_extended_reference.cpp
   core/test_curvature_study.cpp
   core/test_monte_carlo.cpp
+  core/numerics/test_quadrature.cpp
   core/lighting/test_distant_light.cpp
   core/lighting/test_lit_pipeline.cpp
   core/lighting/test_penner_lut.cpp

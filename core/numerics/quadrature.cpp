@@ -9,15 +9,25 @@
 
 namespace sss {
 
-const QuadratureRule& gauss_legendre(std::size_t n) {
+namespace {
+
+// Each family's rules, built once per n and kept (the references stay valid).
+const QuadratureRule& cached_rule(char family, std::size_t n,
+                                  void (*build)(QuadratureRule&, std::size_t)) {
   static std::mutex mutex;
-  static std::map<std::size_t, std::unique_ptr<QuadratureRule>> cache;
+  static std::map<std::pair<char, std::size_t>, std::unique_ptr<QuadratureRule>> cache;
   std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = cache[n];
-  if (slot) return *slot;
-  auto rule = std::make_unique<QuadratureRule>();
-  rule->node.resize(n);
-  rule->weight.resize(n);
+  auto& slot = cache[{family, n}];
+  if (!slot) {
+    slot = std::make_unique<QuadratureRule>();
+    slot->node.resize(n);
+    slot->weight.resize(n);
+    build(*slot, n);
+  }
+  return *slot;
+}
+
+void build_gauss_legendre(QuadratureRule& r, std::size_t n) {
   for (std::size_t i = 0; i < (n + 1) / 2; ++i) {
     // Tricomi's approximation of the i-th largest root, then Newton on P_n.
     const double nd = static_cast<double>(n);
@@ -37,14 +47,59 @@ const QuadratureRule& gauss_legendre(std::size_t n) {
       if (std::fabs(step) <= 1e-17) break;
     }
     const double w = 2 / ((1 - x * x) * dp * dp);
-    rule->node[n - 1 - i] = x;
-    rule->node[i] = -x;
-    rule->weight[n - 1 - i] = rule->weight[i] = w;
+    r.node[n - 1 - i] = x;
+    r.node[i] = -x;
+    r.weight[n - 1 - i] = r.weight[i] = w;
   }
-  if (n % 2 == 1) rule->node[n / 2] = 0;  // exactly
-  slot = std::move(rule);
-  return *slot;
+  if (n % 2 == 1) r.node[n / 2] = 0;  // exactly
 }
+
+void build_gauss_laguerre(QuadratureRule& r, std::size_t n) {
+  const double nd = static_cast<double>(n);
+  // L_n(x) and L_{n−1}(x) by (k+1) L_{k+1} = (2k + 1 − x) L_k − k L_{k−1}.
+  auto laguerre = [&](double x, double& ln1) {
+    double p0 = 1, p1 = 1 - x;
+    for (std::size_t k = 1; k < n; ++k) {
+      const double p2 = ((2.0 * k + 1 - x) * p1 - k * p0) / (k + 1.0);
+      p0 = p1;
+      p1 = p2;
+    }
+    ln1 = n == 1 ? 1 : p0;
+    return n == 0 ? 1 : p1;
+  };
+  double x = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // Initial guesses: the first two from Stroud & Secrest's fits, then extrapolated from
+    // the previous two roots' spacing (the roots' gaps grow slowly).
+    if (i == 0) {
+      x = 3 / (1 + 2.4 * nd);
+    } else if (i == 1) {
+      x += 15 / (1 + 2.5 * nd);
+    } else {
+      const double a = static_cast<double>(i - 1);
+      x += (1 + 2.55 * a) / (1.9 * a) * (x - r.node[i - 2]);
+    }
+    double dl = 1;
+    for (int iteration = 0; iteration < 100; ++iteration) {
+      double ln1;
+      const double ln = laguerre(x, ln1);
+      dl = nd * (ln - ln1) / x;  // x L_n' = n (L_n − L_{n−1})
+      const double step = ln / dl;
+      x -= step;
+      if (std::fabs(step) <= 1e-16 * std::max(1.0, x)) break;
+    }
+    double ln1;
+    const double ln = laguerre(x, ln1);
+    dl = nd * (ln - ln1) / x;
+    r.node[i] = x;
+    r.weight[i] = 1 / (x * dl * dl);  // w = 1/(x L_n'(x)²)
+  }
+}
+
+}  // namespace
+
+const QuadratureRule& gauss_legendre(std::size_t n) { return cached_rule('P', n, build_gauss_legendre); }
+const QuadratureRule& gauss_laguerre(std::size_t n) { return cached_rule('L', n, build_gauss_laguerre); }
 
 const KronrodRule& gauss_kronrod_15() {
   // QUADPACK qk15: abscissae and weights for the positive half; the 7-point Gauss nodes

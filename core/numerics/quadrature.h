@@ -19,6 +19,11 @@ struct QuadratureRule {
 // exact for polynomials of degree 2n − 1. Results for each n are computed once and kept.
 const QuadratureRule& gauss_legendre(std::size_t n);
 
+// n-point Gauss–Laguerre for ∫₀^∞ e^{−x} f(x) dx (nodes in (0, ∞), increasing; weights
+// include e^{−x}): exact for polynomials of degree 2n − 1. Newton's method on L_n from
+// asymptotic initial guesses; n ≤ 64 (the weights underflow beyond). Kept once per n.
+const QuadratureRule& gauss_laguerre(std::size_t n);
+
 // The Kronrod extension of the 7-point Gauss rule: 15 nodes, exact to degree 22; the
 // Gauss weights of the 7 nodes it shares (zero at the others) give the embedded estimate.
 struct KronrodRule {

@@ -1,5 +1,6 @@
 #include "renderer/photon_beam_diffusion.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -73,21 +74,9 @@ namespace {
 constexpr double kInv4Pi = 0.07957747154594766788;
 constexpr double kPi = 3.14159265358979323846;
 
-// The per-medium constants of BeamDiffusionMS/SS (g = 0: σs' = σs, σt' = σt, ρ' = ρ).
-struct PbdConstants {
-  double sigma_t;   // σt' = σs' + σa
-  double rho;       // ρ' = σs'/σt'
-  double d_g;       // Grosjean's D_G = (2σa + σs')/(3σt'²), PBR eq. 15.24
-  double sigma_tr;  // sqrt(σa/D_G)
-  // −ze = 2 D_G (1 + 3 FM2)/(1 − 2 FM1), PBR eq. 15.28: the height of the extrapolated
-  // plane above the surface.
-  double h;
-  double c_phi;  // (1 − 2 FM1)/4, PBR eq. 15.31
-  double c_e;    // (1 − 3 FM2)/2, PBR eq. 15.32
-  double eta;
-};
+}  // namespace
 
-PbdConstants constants(const Medium& m) {
+PbdConstants pbd_constants(const Medium& m) {
   validate(m);
   PbdConstants c;
   const double sigma_s = m.sigma_s_per_mm, sigma_a = m.sigma_a_per_mm;
@@ -102,6 +91,8 @@ PbdConstants constants(const Medium& m) {
   c.eta = m.eta;
   return c;
 }
+
+namespace {
 
 void require_samples(int depth_samples) {
   if (depth_samples >= 1) return;
@@ -219,6 +210,147 @@ double escape_start(double eta, Vec3 w, double ex, double ey) {
   return INFINITY;
 }
 
+// The converged depth rule: ∫₀^∞ e^{−τ} g(τ) dτ, τ = σt'(t − t_start). Near τ = 0 the
+// integrand varies on the scale `p` (σt' times the distance from the entry to the exit:
+// the nearest source-to-exit distance is ≥ r sqrt(1 − 1/η²) at t ≈ r), beyond on the
+// scale of e^{−τ}. So 8-point Gauss–Legendre on [0, p], [p, 2p], [2p, 4p], … (from
+// [0, 1] when p ≥ 1) up to τ_end = 2 min(max(p, 1), 8), then 16-point Gauss–Laguerre on
+// [τ_end, ∞), where g is smooth and decays. `sqrt_onset`: g starts like sqrt(τ) (single
+// scattering's exit Fresnel at the critical angle, t = t1), so the first panel is
+// integrated in y with τ = b y², which makes it smooth.
+constexpr std::size_t kDepthPanelNodes = 8, kDepthTailNodes = 16, kDepthFarNodes = 24;
+constexpr double kFarDepth = 12;
+
+// PbdDepthRule::reference: the same integral adaptively, in y = sqrt(τ) (smooth at a
+// sqrt onset, harmless elsewhere) on panels graded geometrically from 1e-12, to 1e-13
+// relative; y ≤ 7 leaves e^{−49} of the weight out.
+template <class G>
+double depth_integral_reference(const G& g) {
+  std::vector<double> edges{0};
+  for (double y = 1e-12; y < 7; y *= 2) edges.push_back(y);
+  edges.push_back(7);
+  const auto f = [&](double y) { return 2 * y * std::exp(-y * y) * g(y * y); };
+  return adaptive_kronrod(f, edges, 1e-13, 0, 100000).value;
+}
+
+// Where the beam passes the exit closest (τ_near, at distance σt'·d_near = q) and q is
+// small against τ_near (grazing beams, η near 1), the integrand peaks there on the scale q:
+// panels graded geometrically from q on both sides of it.
+struct NearPass {
+  double tau = 0, q = 0;
+};
+
+template <class G>
+double depth_integral(const G& g, double p, bool sqrt_onset, NearPass near, PbdDepthRule rule) {
+  if (rule == PbdDepthRule::reference) return depth_integral_reference(g);
+  static const QuadratureRule& gl = gauss_legendre(kDepthPanelNodes);
+  static const QuadratureRule& lag = gauss_laguerre(kDepthTailNodes);
+  static const QuadratureRule& far = gauss_laguerre(kDepthFarNodes);
+  // A far exit without a close pass: g varies on scales ≥ 0.6 p, slower than e^{−τ}, and
+  // Gauss–Laguerre alone integrates it (its error goes like (n!)²/(2n)! times g's
+  // derivatives, ~1e-13 for g ~ e^{−τ} at n = 24).
+  if (!sqrt_onset && p >= kFarDepth && !(near.tau > 2 * near.q)) {
+    double sum = 0;
+    for (std::size_t k = 0; k < kDepthFarNodes; ++k) sum += far.weight[k] * g(far.node[k]);
+    return sum;
+  }
+  // The panels' end: past the near-exit structure (τ ≈ p) and a mean free path on.
+  const double end = std::fmax(2.0, std::fmin(2 * p, 16.0));
+  double first = std::fmin(p, 1.0);
+  if (!(first >= 0x1p-40)) first = 0x1p-40;  // below, the 1/τ adds only ln(p)-like terms
+  double edges[96];
+  std::size_t n = 0;
+  edges[n++] = 0;
+  for (double b = first; b < end; b *= 2) edges[n++] = b;
+  edges[n++] = end;
+  if (near.tau > 2 * near.q && near.tau < end) {
+    for (double d = near.q; d < near.tau && n + 2 < 96; d *= 2) {
+      edges[n++] = near.tau - d;
+      if (near.tau + d < end) edges[n++] = near.tau + d;
+    }
+    edges[n++] = near.tau;
+    std::sort(edges, edges + n);
+  }
+  double sum = 0;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double a = edges[i], b = edges[i + 1];
+    if (!(b > a)) continue;
+    const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
+    double panel = 0;
+    for (std::size_t k = 0; k < kDepthPanelNodes; ++k) {
+      if (i == 0 && sqrt_onset) {
+        const double y = 0.5 * (1 + gl.node[k]);  // τ = b y², dτ = 2 b y dy
+        const double tau = b * y * y;
+        panel += gl.weight[k] * b * y * std::exp(-tau) * g(tau);
+      } else {
+        const double tau = mid + half * gl.node[k];
+        panel += gl.weight[k] * half * std::exp(-tau) * g(tau);
+      }
+    }
+    sum += panel;
+  }
+  double tail = 0;
+  for (std::size_t k = 0; k < kDepthTailNodes; ++k) tail += lag.weight[k] * g(end + lag.node[k]);
+  return sum + std::exp(-end) * tail;
+}
+
+// The beam t ω (from t_start on, in τ) passes the exit closest at t = exit·ω.
+NearPass near_pass(const PbdConstants& c, Vec3 w, Vec3 exit, double t_start) {
+  const double along = exit.x * w.x + exit.y * w.y;
+  const double r_sq = exit.x * exit.x + exit.y * exit.y;
+  return {c.sigma_t * (along - t_start), c.sigma_t * std::sqrt(std::fmax(0.0, r_sq - along * along))};
+}
+
+double ms_converged(const PbdConstants& c, Vec3 w, Vec3 exit, PbdDepthRule rule) {
+  const double r = std::hypot(exit.x, exit.y);
+  const auto g = [&](double tau) {
+    const double t = tau / c.sigma_t;
+    const double px = exit.x - t * w.x, py = exit.y - t * w.y;
+    return dipole_exitance(c, px * px + py * py, -t * w.z, t);
+  };
+  return c.rho * c.rho * depth_integral(g, c.sigma_t * r, false, near_pass(c, w, exit, 0), rule);
+}
+
+double ss_converged(const PbdConstants& c, Vec3 w, Vec3 exit, PbdDepthRule rule) {
+  const double t1 = escape_start(c.eta, w, exit.x, exit.y);
+  if (std::isinf(t1)) return 0;
+  const double r = std::hypot(exit.x, exit.y);
+  const auto g = [&](double tau) {
+    const double t = t1 + tau / c.sigma_t;
+    const double px = exit.x - t * w.x, py = exit.y - t * w.y;
+    const double z = -t * w.z;
+    const double d = std::sqrt(px * px + py * py + z * z);
+    return single_exitance(c, d, z / d);
+  };
+  return c.rho * std::exp(-c.sigma_t * t1) *
+         depth_integral(g, c.sigma_t * std::fmax(r, t1), true, near_pass(c, w, exit, t1),
+                        rule);
+}
+
+double ms_pbrt(const PbdConstants& c, Vec3 w, Vec3 exit, int n) {
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = unit_depth(i, n) / c.sigma_t;  // path length along the beam
+    const double px = exit.x - t * w.x, py = exit.y - t * w.y;
+    sum += dipole_exitance(c, px * px + py * py, -t * w.z, t);
+  }
+  return c.rho * c.rho * sum / n;
+}
+
+double ss_pbrt(const PbdConstants& c, Vec3 w, Vec3 exit, int n) {
+  const double t1 = escape_start(c.eta, w, exit.x, exit.y);
+  if (std::isinf(t1)) return 0;
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = t1 + unit_depth(i, n) / c.sigma_t;
+    const double px = exit.x - t * w.x, py = exit.y - t * w.y;
+    const double z = -t * w.z;
+    const double d = std::sqrt(px * px + py * py + z * z);
+    sum += single_exitance(c, d, z / d);
+  }
+  return c.rho * std::exp(-c.sigma_t * t1) * sum / n;
+}
+
 }  // namespace
 
 namespace pbrt {
@@ -265,14 +397,14 @@ double fr_dielectric(double cos_theta_i, double eta) {
 }  // namespace pbrt
 
 double pbd_multiple_scattering(const Medium& medium, double r_mm, int depth_samples) {
-  const PbdConstants c = constants(medium);
+  const PbdConstants c = pbd_constants(medium);
   require_distance(r_mm);
   require_samples(depth_samples);
   return ms_normal(c, r_mm, depth_samples);
 }
 
 double pbd_single_scattering(const Medium& medium, double r_mm, int depth_samples) {
-  const PbdConstants c = constants(medium);
+  const PbdConstants c = pbd_constants(medium);
   require_distance(r_mm);
   require_samples(depth_samples);
   return ss_normal(c, r_mm, depth_samples);
@@ -280,36 +412,31 @@ double pbd_single_scattering(const Medium& medium, double r_mm, int depth_sample
 
 double pbd_oblique_multiple_scattering(const Medium& medium, Vec3 refracted, Vec3 exit,
                                        int depth_samples) {
-  const PbdConstants c = constants(medium);
+  const PbdConstants c = pbd_constants(medium);
   require_geometry(medium, refracted, exit);
   require_samples(depth_samples);
-  const int n = depth_samples;
-  double sum = 0;
-  for (int i = 0; i < n; ++i) {
-    const double t = unit_depth(i, n) / c.sigma_t;  // path length along the beam
-    const double px = exit.x - t * refracted.x, py = exit.y - t * refracted.y;
-    sum += dipole_exitance(c, px * px + py * py, -t * refracted.z, t);
-  }
-  return c.rho * c.rho * sum / n;
+  return ms_pbrt(c, refracted, exit, depth_samples);
 }
 
 double pbd_oblique_single_scattering(const Medium& medium, Vec3 refracted, Vec3 exit,
                                      int depth_samples) {
-  const PbdConstants c = constants(medium);
+  const PbdConstants c = pbd_constants(medium);
   require_geometry(medium, refracted, exit);
   require_samples(depth_samples);
-  const double t1 = escape_start(c.eta, refracted, exit.x, exit.y);
-  if (std::isinf(t1)) return 0;
-  const int n = depth_samples;
-  double sum = 0;
-  for (int i = 0; i < n; ++i) {
-    const double t = t1 + unit_depth(i, n) / c.sigma_t;
-    const double px = exit.x - t * refracted.x, py = exit.y - t * refracted.y;
-    const double z = -t * refracted.z;
-    const double d = std::sqrt(px * px + py * py + z * z);
-    sum += single_exitance(c, d, z / d);
-  }
-  return c.rho * std::exp(-c.sigma_t * t1) * sum / n;
+  return ss_pbrt(c, refracted, exit, depth_samples);
+}
+
+PbdParts pbd_oblique_parts(const PbdConstants& c, Vec3 refracted, Vec3 exit, PbdDepthRule rule,
+                           bool with_multiple, bool with_single) {
+  PbdParts out;
+  const bool pbrt_rule = rule == PbdDepthRule::pbrt;
+  if (with_multiple)
+    out.multiple = pbrt_rule ? ms_pbrt(c, refracted, exit, kPbrtDepthSamples)
+                             : ms_converged(c, refracted, exit, rule);
+  if (with_single)
+    out.single = pbrt_rule ? ss_pbrt(c, refracted, exit, kPbrtDepthSamples)
+                           : ss_converged(c, refracted, exit, rule);
+  return out;
 }
 
 namespace {
@@ -333,13 +460,13 @@ double radial_total(const PbdConstants& c, const F& profile) {
 }  // namespace
 
 double pbd_total_multiple_scattering(const Medium& medium, int depth_samples) {
-  const PbdConstants c = constants(medium);
+  const PbdConstants c = pbd_constants(medium);
   require_samples(depth_samples);
   return radial_total(c, [&](double r) { return ms_normal(c, r, depth_samples); });
 }
 
 double pbd_total_single_scattering(const Medium& medium, int depth_samples) {
-  const PbdConstants c = constants(medium);
+  const PbdConstants c = pbd_constants(medium);
   require_samples(depth_samples);
   return radial_total(c, [&](double r) { return ss_normal(c, r, depth_samples); });
 }

@@ -20,6 +20,41 @@ namespace sss {
 // pbrt-v4's depth quadrature: 100 midpoint samples of the exponential depth distribution.
 constexpr int kPbrtDepthSamples = 100;
 
+// The per-medium constants of BeamDiffusionMS/SS (g = 0: σs' = σs, σt' = σt, ρ' = ρ).
+struct PbdConstants {
+  double sigma_t;   // σt' = σs' + σa
+  double rho;       // ρ' = σs'/σt'
+  double d_g;       // Grosjean's D_G = (2σa + σs')/(3σt'²), PBR eq. 15.24
+  double sigma_tr;  // sqrt(σa/D_G)
+  // −ze = 2 D_G (1 + 3 FM2)/(1 − 2 FM1), PBR eq. 15.28: the height of the extrapolated
+  // plane above the surface.
+  double h;
+  double c_phi;  // (1 − 2 FM1)/4, PBR eq. 15.31
+  double c_e;    // (1 − 3 FM2)/2, PBR eq. 15.32
+  double eta;
+};
+// Validates the medium (ParameterError naming the parameter), then derives the constants.
+PbdConstants pbd_constants(const Medium& medium);
+
+// How the integral along the beam is evaluated. Both parts are ρ' ∫ σt' e^{−σt' t} f(t) dt
+// over the path length t (single scattering from the escape depth t1 on).
+enum class PbdDepthRule {
+  pbrt,       // pbrt-v4's kPbrtDepthSamples midpoint samples in u = 1 − e^{−σt' t}: off the
+              // integral by 1e-4..1e-3 (the integrand is (1 − u)^{σtr/σt'} at u → 1), and
+              // finite at r = 0 where the integral is not
+  converged,  // the integral itself to ~1e-9 relative, with 24–100 nodes (photon_beam_diffusion.cpp)
+  reference,  // the integral adaptively to ~1e-13 relative: slow, for tests and the bench
+};
+
+// Both parts of the oblique form at once, for hot loops: the constants derived once and
+// the geometry trusted (a refracted direction into the medium, an exit on the surface, as
+// pbd_oblique_multiple_scattering checks them). Each part only where asked.
+struct PbdParts {
+  double multiple = 0, single = 0;
+};
+PbdParts pbd_oblique_parts(const PbdConstants& c, Vec3 refracted, Vec3 exit, PbdDepthRule rule,
+                           bool with_multiple, bool with_single);
+
 // Normal incidence, exit at distance r on the surface (r ≥ 0; r = 0 finite).
 // Throws ParameterError for an invalid medium, r not finite or < 0 ("distance"), or
 // depth_samples < 1 ("depth_samples").

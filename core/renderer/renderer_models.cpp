@@ -29,7 +29,8 @@ struct ColumnInfo {
 const ColumnInfo kColumns[] = {
     {RendererColumn::pbd, RendererModel::pbd, "pbd",
      "photon beam diffusion [HCJ13] as pbrt-v4: multiple + single scattering, at the chord; "
-     "oblique-incidence form under the distant light"},
+     "oblique-incidence form under the distant light, its depth integral converged there "
+     "(pbd_depth)"},
     {RendererColumn::pbd_multiple, RendererModel::pbd, "pbd_multiple",
      "photon beam diffusion, multiple scattering only"},
     {RendererColumn::burley, RendererModel::burley, "burley",
@@ -90,9 +91,10 @@ double zonal_exitance(const RendererMedium& m, RendererColumn c, double r_mm) {
 enum class PbdPart { both, multiple, single };
 
 double oriented_exitance(const RendererMedium& m, RendererColumn c, Vec3 x_i, Vec3 n_i, Vec3 w,
-                         Vec3 x_o, Vec3 n_o, PbdPart part = PbdPart::both) {
+                         Vec3 x_o, Vec3 n_o, PbdPart part = PbdPart::both,
+                         PbdDepthRule rule = PbdDepthRule::pbrt) {
   if (c == RendererColumn::directional_dipole)
-    return directional_dipole(m.medium, x_i, n_i, w, x_o, n_o);
+    return directional_dipole(m.dirpole, x_i, n_i, w, x_o, n_o);
   if (c != RendererColumn::pbd && c != RendererColumn::pbd_multiple)
     return zonal_exitance(m, c, length(x_o - x_i));
   const Vec3 d = x_o - x_i;
@@ -106,10 +108,9 @@ double oriented_exitance(const RendererMedium& m, RendererColumn c, Vec3 x_i, Ve
   const Vec3 local_w{dot(w, t), dot(w, b), dot(w, n_i)};
   const Vec3 exit{chord, 0, 0};
   if (c == RendererColumn::pbd_multiple) part = PbdPart::multiple;
-  double e = 0;
-  if (part != PbdPart::single) e += pbd_oblique_multiple_scattering(m.medium, local_w, exit);
-  if (part != PbdPart::multiple) e += pbd_oblique_single_scattering(m.medium, local_w, exit);
-  return e;
+  const PbdParts e = pbd_oblique_parts(m.pbd, local_w, exit, rule, part != PbdPart::single,
+                                       part != PbdPart::multiple);
+  return e.multiple + e.single;
 }
 
 // Snell: the direction into the medium of light from the unit direction `to_light`, at a
@@ -121,16 +122,37 @@ Vec3 refracted(Vec3 to_light, Vec3 n, double mu, double eta) {
 
 // Azimuthal Gauss–Legendre nodes over [0, φmax]: the integrand is smooth there, and the
 // entering power density μ Ft(μ) vanishes like μ² at the lit edge.
-constexpr std::size_t kAzimuthNodes = 16;
+// ∫₀^φmax f(φ) dφ over a ring's lit arc, to max(rel_tol |value|, abs_tol). A whole ring
+// (φmax = π) is half of a smooth periodic function, even about φ = 0: the trapezoidal rule
+// converges geometrically there, and doubling its intervals (8, 16, …, 512) reuses every
+// node, so |T_2N − T_N| (≈ T_N's error, far above T_2N's) is the stopping test. A clipped
+// arc ends where μ_i = 0 (h ~ μ², not periodic): adaptive Gauss–Kronrod. The oblique kernels
+// are sharply directional at the exit's scale (photon beam diffusion needs 16–64 intervals
+// there at 1e-6; 16 fixed Gauss–Legendre nodes were 1e-5 off).
+template <class F>
+double arc_integral(const F& f, double phi_max, double rel_tol, double abs_tol) {
+  if (phi_max < M_PI) return adaptive_kronrod(f, {0.0, phi_max}, rel_tol, abs_tol).value;
+  constexpr std::size_t kFirst = 8, kMost = 512;
+  double sum = 0.5 * (f(0.0) + f(M_PI));
+  for (std::size_t k = 1; k < kFirst; ++k) sum += f(M_PI * k / kFirst);
+  double value = sum * M_PI / kFirst;
+  for (std::size_t n = kFirst; n < kMost; n *= 2) {
+    for (std::size_t k = 1; k < 2 * n; k += 2) sum += f(M_PI * k / (2 * n));
+    const double next = sum * M_PI / (2 * n);
+    const bool done = std::fabs(next - value) <= std::max(rel_tol * std::fabs(next), abs_tol);
+    value = next;
+    if (done) break;
+  }
+  return value;
+}
 
 // B/E0 on the sphere at γ: R0² ∫∫ E h(μ_i) sin θ dθ dφ over the lit entry points, θ the
 // angle between entry and exit and φ its azimuth about the exit (φ = 0 towards the light).
-double sphere_lit(const RendererMedium& m, RendererColumn c, PbdPart part, double radius,
-                  double gamma, double abs_tol) {
+double sphere_lit(const RendererMedium& m, RendererColumn c, PbdPart part, PbdDepthRule rule,
+                  double radius, double gamma, double rel_tol, double abs_tol) {
   const double eta = m.medium.eta;
   const Vec3 n_o{0, 0, 1}, x_o{0, 0, 0};  // the sphere's centre at (0, 0, −R0)
   const Vec3 to_light{std::sin(gamma), 0, std::cos(gamma)};
-  const QuadratureRule& gl = gauss_legendre(kAzimuthNodes);
   auto ring = [&](double theta) {
     const double st = std::sin(theta), ct = std::cos(theta);
     const double sg = to_light.x, cg = to_light.z;
@@ -144,18 +166,20 @@ double sphere_lit(const RendererMedium& m, RendererColumn c, PbdPart part, doubl
       return 0.0;
     }
     const double s2h = std::sin(0.5 * theta);
-    double sum = 0;
-    for (std::size_t k = 0; k < kAzimuthNodes; ++k) {
-      const double phi = 0.5 * phi_max * (1 + gl.node[k]);
+    auto at = [&](double phi) {
       const Vec3 n_i{st * std::cos(phi), st * std::sin(phi), ct};
       const double mu = dot(n_i, to_light);
-      if (!(mu > 0)) continue;
+      if (!(mu > 0)) return 0.0;
       const Vec3 x_i{radius * n_i.x, radius * n_i.y, -2 * radius * s2h * s2h};
       const Vec3 w = refracted(to_light, n_i, mu, eta);
-      sum += gl.weight[k] * entering_power_density(eta, mu) *
-             oriented_exitance(m, c, x_i, n_i, w, x_o, n_o, part);
-    }
-    return 2 * (0.5 * phi_max) * sum * st * radius * radius;  // both sides of φ = 0
+      return entering_power_density(eta, mu) *
+             oriented_exitance(m, c, x_i, n_i, w, x_o, n_o, part, rule);
+    };
+    // The ring's share of the tolerances: a quarter of the relative one, and of the
+    // absolute one per unit θ (ring(θ) = 2 R0² sin θ × the arc integral).
+    const double scale = 2 * st * radius * radius;
+    const double arc_abs = scale > 0 ? 0.5 * abs_tol / (M_PI * scale) : 0;
+    return scale * arc_integral(at, phi_max, 0.5 * rel_tol, arc_abs);  // both sides of φ = 0
   };
   const double lo = std::max(0.0, gamma - M_PI / 2), hi = std::min(M_PI, gamma + M_PI / 2);
   if (!(hi > lo)) return 0;
@@ -170,29 +194,26 @@ double sphere_lit(const RendererMedium& m, RendererColumn c, PbdPart part, doubl
     if (e >= lo && e <= hi) inside.push_back(e);
   std::sort(inside.begin(), inside.end());
   inside.erase(std::unique(inside.begin(), inside.end()), inside.end());
-  return adaptive_kronrod(ring, inside, 0, abs_tol).value;
+  return adaptive_kronrod(ring, inside, rel_tol, abs_tol).value;
 }
 
 // B/E0 on the half-space at γ: h(cos γ) ∫ E dA over the plane, x_i = x_o + ρ(cos φ, sin φ);
 // ρ = ℓ u/(1 − u) maps [0, ∞) onto [0, 1).
-double plane_total(const RendererMedium& m, RendererColumn c, PbdPart part, double gamma,
-                   double rel_tol) {
+double plane_total(const RendererMedium& m, RendererColumn c, PbdPart part, PbdDepthRule rule,
+                   double gamma, double rel_tol) {
   const double eta = m.medium.eta, mu = std::cos(gamma);
   const Vec3 n{0, 0, 1}, x_o{0, 0, 0};
   const Vec3 to_light{std::sin(gamma), 0, mu};
   const Vec3 w = refracted(to_light, n, mu, eta);
   const double ell = m.quantities.z0_mm;
-  const QuadratureRule& gl = gauss_legendre(2 * kAzimuthNodes);
   auto radial = [&](double u) {
     if (!(u < 1)) return 0.0;
     const double rho = ell * u / (1 - u), jac = ell / ((1 - u) * (1 - u));
-    double sum = 0;
-    for (std::size_t k = 0; k < gl.node.size(); ++k) {  // φ in [0, π], mirror-symmetric
-      const double phi = 0.5 * M_PI * (1 + gl.node[k]);
+    auto at = [&](double phi) {  // φ in [0, π], mirror-symmetric
       const Vec3 x_i{rho * std::cos(phi), rho * std::sin(phi), 0};
-      sum += gl.weight[k] * oriented_exitance(m, c, x_i, n, w, x_o, n, part);
-    }
-    return 2 * (0.5 * M_PI) * sum * rho * jac;
+      return oriented_exitance(m, c, x_i, n, w, x_o, n, part, rule);
+    };
+    return 2 * arc_integral(at, M_PI, 0.25 * rel_tol, 0) * rho * jac;
   };
   std::vector<double> edges{0, 1};
   for (double e = 1.0 / 64; e < 1; e *= 2) edges.push_back(e / (1 + e));
@@ -268,6 +289,8 @@ RendererMedium renderer_medium(const Medium& medium, bool with_burley_albedo) {
   m.medium = medium;
   m.quantities = derive(medium);
   m.burley_albedo = with_burley_albedo ? pbd_total_reflectance(medium) : NAN;
+  m.pbd = pbd_constants(medium);
+  m.dirpole = directional_dipole_constants(medium);
   return m;
 }
 
@@ -329,21 +352,23 @@ std::vector<NamedColumn> renderer_lit_columns(const Medium& medium, double radiu
   const double abs_tol =
       options.tolerance * 1e-3 * entering_power_density(eta, 1.0) * m.burley_albedo;
   // One integral per angle of one kernel (a column, or one of photon beam diffusion's terms).
+  const PbdDepthRule rule = options.pbd_depth;
   auto integrate = [&](RendererColumn c, PbdPart part) {
     std::vector<double> values(angles_deg.size());
     if (std::isinf(radius_mm)) {
       // The flat surface: one total per incidence; the zonal models' is the same for all.
-      const double zonal_total = oriented(c) ? 0 : plane_total(m, c, part, 0, options.tolerance);
+      const double zonal_total = oriented(c) ? 0 : plane_total(m, c, part, rule, 0, options.tolerance);
       parallel_for(angles_deg.size(), [&](std::size_t i) {
         const double gamma = angles_deg[i] * kDegree;
         const double h = entering_power_density(eta, std::sin(M_PI / 2 - gamma));
-        values[i] = h > 0 ? h * (oriented(c) ? plane_total(m, c, part, gamma, options.tolerance)
+        values[i] = h > 0 ? h * (oriented(c) ? plane_total(m, c, part, rule, gamma, options.tolerance)
                                              : zonal_total)
                           : 0.0;
       }, options.cancel);
     } else {
       parallel_for(angles_deg.size(), [&](std::size_t i) {
-        values[i] = sphere_lit(m, c, part, radius_mm, angles_deg[i] * kDegree, abs_tol);
+        values[i] = sphere_lit(m, c, part, rule, radius_mm, angles_deg[i] * kDegree,
+                               0.5 * options.tolerance, abs_tol);
       }, options.cancel);
     }
     return values;

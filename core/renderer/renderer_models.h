@@ -24,6 +24,8 @@
 #include <vector>
 
 #include "medium.h"
+#include "renderer/directional_dipole.h"
+#include "renderer/photon_beam_diffusion.h"
 
 namespace sss {
 
@@ -59,6 +61,8 @@ struct RendererMedium {
   Medium medium;
   MediumQuantities quantities;
   double burley_albedo = 0;  // A = ρ_eff; NaN when not asked for
+  PbdConstants pbd{};
+  DirectionalDipoleConstants dirpole{};
 };
 // Validates. ρ_eff is an adaptive integral (~5–8 ms): with_burley_albedo false leaves it
 // out for columns that do not need it (uses_burley_albedo).
@@ -85,9 +89,13 @@ std::vector<NamedColumn> renderer_pencil_columns(const Medium& medium, double ra
 // integrated to `tolerance` relative to the flat surface's peak (adaptive Gauss–Kronrod over
 // the angle between entry and exit, Gauss–Legendre over its azimuth). The half-space gives
 // Ft(cos γ) cos γ times the model's total for that incidence.
+// Photon beam diffusion's depth integral is the converged one (PbdDepthRule::converged);
+// pbrt's 100 samples (PbdDepthRule::pbrt) stay available as the reference variant: they
+// differ by 1e-4..1e-3 and cost ~5× more.
 struct LitColumnOptions {
   double tolerance = 1e-6;
   const std::atomic<bool>* cancel = nullptr;
+  PbdDepthRule pbd_depth = PbdDepthRule::converged;
 };
 std::vector<NamedColumn> renderer_lit_columns(const Medium& medium, double radius_mm,
                                               const std::vector<double>& angles_deg,

@@ -119,6 +119,35 @@ TEST_CASE("lit --models adds B/E0 of each renderer model", "[cli][renderer][lit]
       CHECK(std::stod(t.rows[i][index_of(t.header, c.name)]) == c.values[i]);
 }
 
+TEST_CASE("lit --pbd-depth picks pbd's depth rule and says which", "[cli][renderer][lit]") {
+  const std::vector<std::string> base = {"lit", "--sigma-s", "1", "--sigma-a", "0.01", "--radius",
+                                         "10", "--angles", "0,60", "--models", "pbd"};
+  const Run converged = run(base);
+  std::vector<std::string> args = base;
+  args.insert(args.end(), {"--pbd-depth", "pbrt"});
+  const Run pbrt = run(args);
+  REQUIRE(converged.status == 0);
+  REQUIRE(pbrt.status == 0);
+  CHECK_THAT(converged.out, Catch::Contains("# pbd_depth: converged"));
+  CHECK_THAT(pbrt.out, Catch::Contains("# pbd_depth: pbrt"));
+  const Table a = parse(converged.out), b = parse(pbrt.out);
+  LitColumnOptions o{1e-6, nullptr};
+  o.pbd_depth = PbdDepthRule::pbrt;
+  const auto cols = renderer_lit_columns({1, 0.01, 1.3}, 10, {0, 60}, {RendererColumn::pbd}, o);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double x = std::stod(a.rows[i][index_of(a.header, "pbd")]);
+    const double y = std::stod(b.rows[i][index_of(b.header, "pbd")]);
+    CHECK(y == cols[0].values[i]);
+    // The variants differ by pbrt's midpoint error, 1e-4..1e-3 of the integral.
+    CHECK(std::fabs(x / y - 1) < 1e-3);
+    CHECK(x != y);
+  }
+  args.back() = "midpoint";
+  const Run bad = run(args);
+  CHECK(bad.status != 0);
+  CHECK_THAT(bad.err, Catch::Contains("--pbd-depth") && Catch::Contains("converged, pbrt"));
+}
+
 TEST_CASE("mc --models prints the renderer columns beside its tally", "[cli][renderer][mc]") {
   const Run r = run({"mc", "--sigma-s", "1", "--sigma-a", "0.01", "--radius", "10", "--photons",
                      "2000", "--samples", "3", "--max-distance", "6", "--models", "pbd"});

@@ -21,6 +21,7 @@ SYNOPSIS
                      [--material NAME --channel r|g|b] [--tolerance T]
                      [--source point|beam] [--boundary extrapolated|robin]
                      [--models pbd,burley,directional-dipole|all]
+                     [--pbd-depth converged|pbrt]
                      [--backend cpu|opencl] [--precision double|float] [--device N]
 
 DESCRIPTION
@@ -68,6 +69,11 @@ OPTIONS
                        Habel et al. 2013 and directional-dipole with each entry point's
                        refracted direction; to --tolerance (at least 1e-6) where B is at
                        least 1e-3 of the flat surface's peak
+    --pbd-depth RULE   pbd's integral along the refracted beam: converged (default, the
+                       integral itself to ~1e-8, 24-100 nodes) or pbrt (pbrt-v4's 100
+                       midpoint samples of the exponential depth distribution, as
+                       `profile` evaluates pbd; 1e-4 to 1e-3 off the integral and ~1.4x
+                       slower here)
     --backend, --precision, --device
                        where the correction series is summed, as for `profile`
     --help             this text
@@ -103,6 +109,7 @@ struct ResolvedLit {
   LitOptions options;
   ResolvedBackend backend;
   std::vector<RendererColumn> renderer;
+  PbdDepthRule pbd_depth = PbdDepthRule::converged;
 };
 
 ResolvedLit resolve(const Arguments& a) {
@@ -113,6 +120,13 @@ ResolvedLit resolve(const Arguments& a) {
   require_in_range("tolerance", r.options.tolerance, 1e-12, 1e-3, "");
   r.options.model = resolve_model(a);
   r.renderer = resolve_renderer_columns(a);
+  if (const auto rule = a.text("pbd-depth")) {
+    if (*rule == "pbrt") {
+      r.pbd_depth = PbdDepthRule::pbrt;
+    } else if (*rule != "converged") {
+      throw UsageError("--pbd-depth: '" + *rule + "' is not one of converged, pbrt");
+    }
+  }
   const bool listed = a.has("angles"), sampled = a.has("samples");
   if (listed == sampled) throw UsageError("give either --angles or --samples");
   if (listed) {
@@ -143,6 +157,14 @@ CommandTable make_table(const std::vector<std::string>& args, const ResolvedLit&
                       std::to_string(p.terms) + ", tolerance=" +
                       format_number(r.options.tolerance) +
                       " (relative, where B >= 1e-3 of its peak)");
+  for (RendererColumn c : r.renderer)
+    if (model_of(c) == RendererModel::pbd) {
+      t.add("pbd_depth", r.pbd_depth == PbdDepthRule::pbrt
+                             ? "pbd_depth: pbrt (100 midpoint samples along the beam, as pbrt-v4)"
+                             : "pbd_depth: converged (the integral along the beam; --pbd-depth "
+                               "pbrt for pbrt-v4's 100 samples)");
+      break;
+    }
   std::vector<std::string> status = add_below_error(t, p.exact, p.exact_error);
   t.add_numbers("angle_deg", p.angle_deg);
   t.add_numbers("exact", p.exact);
@@ -161,7 +183,7 @@ const std::vector<std::string>& lit_options() {
   static const std::vector<std::string> options = {
       "sigma-s", "sigma-a", "eta",       "radius", "angles",   "samples",
       "material", "channel", "backend", "precision", "device", "tolerance",
-      "source",   "boundary", "models"};
+      "source",   "boundary", "models",    "pbd-depth"};
   return options;
 }
 
@@ -175,6 +197,7 @@ CommandTable lit_table(const std::vector<std::string>& args, const Arguments& a,
           .front();
   LitColumnOptions lo;
   lo.tolerance = std::max(r.options.tolerance, 1e-6);
+  lo.pbd_depth = r.pbd_depth;
   const std::vector<NamedColumn> renderer =
       renderer_lit_columns(r.medium.medium, r.medium.radius_mm, r.angles, r.renderer, lo);
   CommandTable t = make_table(args, r, p, renderer);

@@ -94,30 +94,6 @@ TEST_CASE("Fresnel transmittance into the medium matches the textbook equations"
   CHECK(entering_power_density(1.3, -0.5) == 0.0);
 }
 
-TEST_CASE("Quadrature rules integrate the polynomials they promise", "[lighting]") {
-  for (std::size_t n : {1u, 5u, 20u, 64u}) {
-    const QuadratureRule& r = gauss_legendre(n);
-    for (std::size_t k = 0; k <= 2 * n - 1; ++k) {
-      double sum = 0;
-      for (std::size_t i = 0; i < n; ++i) sum += r.weight[i] * std::pow(r.node[i], double(k));
-      const double exact = k % 2 ? 0.0 : 2.0 / (k + 1);
-      // Newton converges to the last bit; n weights each within a few ulps.
-      CHECK(std::fabs(sum - exact) <= 8 * n * kEps);
-    }
-  }
-  const KronrodRule& gk = gauss_kronrod_15();
-  for (int k = 0; k <= 22; ++k) {
-    double kronrod = 0, gauss = 0;
-    for (int i = 0; i < 15; ++i) {
-      kronrod += gk.kronrod_weight[i] * std::pow(gk.node[i], k);
-      gauss += gk.gauss_weight[i] * std::pow(gk.node[i], k);
-    }
-    const double exact = k % 2 ? 0.0 : 2.0 / (k + 1);
-    CHECK(std::fabs(kronrod - exact) <= 32 * kEps);  // 15 addends, 33-digit constants
-    if (k <= 13) CHECK(std::fabs(gauss - exact) <= 32 * kEps);
-  }
-}
-
 TEST_CASE("Funk-Hecke moments match closed forms and an independent quadrature",
           "[lighting]") {
   SECTION("eta = 1: h(t) = t, e_m = 2π ∫₀¹ t P_m from P_n(0)") {

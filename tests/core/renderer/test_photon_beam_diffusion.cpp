@@ -41,6 +41,13 @@ constexpr double kNormalVsObliqueRelative = 1e-13;
 // pbrt's FresnelMoment fits against the exact moments: the fits' own error, measured on
 // η ∈ [1, 2] (step 0.01) as at most 2.17e-3 (FM1) and 2.21e-3 (FM2), both at η = 1.
 constexpr double kFresnelFitAbsolute = 2.5e-3;
+// The converged depth rule (PbdDepthRule::converged) against the exact integral: its
+// 8-point panels and 16/24-point Laguerre tails were tuned to ~2e-8 (MS) on 1500 random
+// geometries at η = 1.3..1.5 (8e-8 at η = 1, where the beam grazes the exit); single
+// scattering's sqrt onset at the escape depth leaves ~1e-6 of the total next to the entry
+// (1e-5 at η = 1). Bounds ~3× those.
+constexpr double kConvergedMultipleRelative = 3e-7;
+constexpr double kConvergedSingleRelative = 3e-5;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -213,6 +220,80 @@ TEST_CASE("pbd: pbrt's 100-sample depth quadrature against the exact depth integ
     INFO(name);
     CHECK(rel_diff(pbd_total_multiple_scattering(ms.medium), ms.value) <= 4e-4);
     CHECK(rel_diff(pbd_total_single_scattering(ss.medium), ss.value) <= 7.5e-3);
+  }
+}
+
+TEST_CASE("pbd: the converged depth rule equals mpmath's exact depth integral",
+          "[renderer][pbd][converged]") {
+  // PbdDepthRule::converged (graded Gauss–Legendre and Gauss–Laguerre in σt' t) against
+  // the mpmath file's exact integrals at normal incidence, every row it resolves.
+  const std::vector<RefRow> rows = load_pbd_reference();
+  double worst_ms = 0, worst_ss = 0;
+  int checked = 0;
+  for (const RefRow& row : rows) {
+    if (row.quantity != "ms_exact" && row.quantity != "ss_exact") continue;
+    if (row.est_rel_err > 1e-9) continue;  // the σt r = 30 single-scattering rows
+    const bool ms = row.quantity == "ms_exact";
+    const PbdParts p =
+        pbd_oblique_parts(pbd_constants(row.medium), row.w, row.exit, PbdDepthRule::converged, ms, !ms);
+    const double err = rel_diff(ms ? p.multiple : p.single, row.value);
+    INFO(row.name << " " << row.quantity << " r=" << row.exit.x << ": " << (ms ? p.multiple : p.single)
+                  << " vs " << row.value);
+    CHECK(err <= (ms ? kConvergedMultipleRelative : kConvergedSingleRelative));
+    (ms ? worst_ms : worst_ss) = std::max(ms ? worst_ms : worst_ss, err);
+    ++checked;
+  }
+  CHECK(checked >= 78);
+  WARN("converged depth rule against mpmath: worst MS " << worst_ms << ", SS " << worst_ss);
+}
+
+TEST_CASE("pbd: the converged depth rule against the adaptive one at oblique incidence",
+          "[renderer][pbd][converged]") {
+  // No mpmath rows exist for oblique beams: there the reference is the same integral by
+  // adaptive Gauss–Kronrod to 1e-13 (PbdDepthRule::reference), over beams towards, across
+  // and away from the exit, from next to the entry (σt' r = 1e-3) to 20 mean free paths,
+  // with a Fresnel boundary and without (η = 1 lets the beam graze the surface).
+  const std::vector<Medium> media = {{1, 0.01, 1.3}, {1.01, 0.48, 1.3}, {1, 0.1, 1.5}, {1, 0.01, 1.0}};
+  for (const Medium& medium : media) {
+    const PbdConstants c = pbd_constants(medium);
+    for (double mu : {0.9, 0.3}) {  // incidence cosines outside
+      const double sin_t = std::sqrt(1 - mu * mu) / medium.eta;
+      for (double azimuth : {0.0, 0.5 * kPi, kPi}) {
+        const Vec3 w{sin_t * std::cos(azimuth), sin_t * std::sin(azimuth), -std::sqrt(1 - sin_t * sin_t)};
+        for (double sr : {1e-3, 0.1, 1.5, 20.0}) {
+          const Vec3 exit{sr / c.sigma_t, 0, 0};
+          const PbdParts fast = pbd_oblique_parts(c, w, exit, PbdDepthRule::converged, true, true);
+          const PbdParts ref = pbd_oblique_parts(c, w, exit, PbdDepthRule::reference, true, true);
+          INFO("eta " << medium.eta << " sigma_a " << medium.sigma_a_per_mm << " mu " << mu << " azimuth "
+                      << azimuth << " sigma_t r " << sr);
+          CHECK(rel_diff(fast.multiple, ref.multiple) <= kConvergedMultipleRelative);
+          CHECK(std::fabs(fast.single - ref.single) <=
+                kConvergedSingleRelative * (ref.single + ref.multiple));
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("pbd: pbrt's rule approaches the converged one as its samples grow",
+          "[renderer][pbd][converged]") {
+  // pbrt's midpoint rule is another quadrature of the same integral: at 10^5 samples it
+  // meets the converged rule to 1e-7 (MS) and 3.5e-7 (SS) here (measured), where at 100
+  // samples the two differ by 8e-5..5e-3; 1e-5 leaves the midpoint rule's slow end
+  // ((1 − u)^{σtr/σt'} at u → 1) room and still fails a wrong weight or node by far.
+  const Medium medium{1, 0.01, 1.3};
+  const PbdConstants c = pbd_constants(medium);
+  const Vec3 w{0.3, 0.2, -std::sqrt(1 - 0.13)};
+  for (double sr : {0.1, 1.0, 5.0}) {
+    const Vec3 exit{0, sr / c.sigma_t, 0};
+    const PbdParts p = pbd_oblique_parts(c, w, exit, PbdDepthRule::converged, true, true);
+    INFO("sigma_t r " << sr);
+    CHECK(rel_diff(pbd_oblique_multiple_scattering(medium, w, exit, 100000), p.multiple) <= 1e-5);
+    CHECK(rel_diff(pbd_oblique_single_scattering(medium, w, exit, 100000), p.single) <= 1e-5);
+    // and the 100-sample rule is pbd_oblique_parts' pbrt rule, bit for bit.
+    const PbdParts q = pbd_oblique_parts(c, w, exit, PbdDepthRule::pbrt, true, true);
+    CHECK(q.multiple == pbd_oblique_multiple_scattering(medium, w, exit));
+    CHECK(q.single == pbd_oblique_single_scattering(medium, w, exit));
   }
 }
 

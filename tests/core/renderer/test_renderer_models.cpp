@@ -72,15 +72,69 @@ TEST_CASE("on the flat surface the lit integral of normalized diffusion is h(cos
 TEST_CASE("at normal incidence on the flat surface photon beam diffusion's oblique form "
           "integrates to pbrt's rho_eff",
           "[renderer][models][lit][pbd]") {
-  // The plane integral of the oblique form (polar about the exit) against the total of the
-  // normal form (pbd_total_reflectance, a radial integral): two quadratures of one
-  // quantity; 1e-5 covers both tolerances with room.
+  // The plane integral of the oblique form (polar about the exit) with pbrt's depth rule
+  // against the total of the normal form (pbd_total_reflectance, a radial integral): two
+  // quadratures of one quantity; 1e-5 covers both tolerances with room.
+  LitColumnOptions pbrt;
+  pbrt.pbd_depth = PbdDepthRule::pbrt;
   for (const Medium& medium : {kPaper, kSkinBlue}) {
-    const auto cols = renderer_lit_columns(medium, INFINITY, {0}, {RendererColumn::pbd});
+    const auto cols = renderer_lit_columns(medium, INFINITY, {0}, {RendererColumn::pbd}, pbrt);
     CHECK(cols[0].values[0] == Approx(entering_power_density(medium.eta, 1) *
                                       pbd_total_reflectance(medium))
                                    .epsilon(1e-5));
   }
+}
+
+TEST_CASE("with the converged depth rule the flat surface's lit pbd is mpmath's exact total",
+          "[renderer][models][lit][pbd]") {
+  // The default depth rule is the integral itself: at normal incidence the plane integral
+  // is h(1) × (ρ_ms + ρ_ss) of the exact depth integral, which tests/data/pbd_reference.csv
+  // holds from mpmath (case "paper", rho_ms_exact and rho_ss_exact, ~1e-20). The lit
+  // integral runs at its default 1e-6; 2e-6 is that plus the depth rule's ~1e-7.
+  const double exact = 6.1308893563330655655e-1 + 7.4970488123457796041e-2;
+  const auto cols = renderer_lit_columns(kPaper, INFINITY, {0}, {RendererColumn::pbd});
+  CHECK(cols[0].values[0] ==
+        Approx(entering_power_density(kPaper.eta, 1) * exact).epsilon(2e-6));
+  // pbrt's rule misses the same total by its midpoint error, 1.3e-4 here (the file's
+  // rho_ms100 + rho_ss100 against the exact totals): the two variants differ by about that.
+  LitColumnOptions pbrt;
+  pbrt.pbd_depth = PbdDepthRule::pbrt;
+  const double with_pbrt = renderer_lit_columns(kPaper, INFINITY, {0}, {RendererColumn::pbd}, pbrt)[0].values[0];
+  const double gap = std::fabs(with_pbrt / cols[0].values[0] - 1);
+  CHECK(gap > 1e-5);
+  CHECK(gap < 1e-3);
+}
+
+TEST_CASE("on a sphere the oblique columns converge: the default tolerance against a far "
+          "tighter one", "[renderer][models][lit]") {
+  // Both the angle between entry and exit (adaptive Kronrod) and each ring's azimuth (the
+  // trapezoidal rule doubled, or Kronrod on a clipped arc) are integrated to the
+  // tolerance: at 1e-5 (the window's) the values must be within 1e-5 of those at 1e-9
+  // where B ≥ 1e-3 of its peak, and within 1e-8 of the peak elsewhere (measured: ≤ 7.7e-7
+  // relative for every column, Skin1 red and blue, R0 = 5, 10, 100 mm). Both share the
+  // depth rule, which the pbd tests check against mpmath on its own.
+  const std::vector<double> angles = {0, 40, 80, 90, 100, 130};
+  const std::vector<RendererColumn> columns = {RendererColumn::pbd, RendererColumn::directional_dipole};
+  for (const Medium& medium : {Medium{0.74, 0.032, 1.3}, kSkinBlue})
+    for (double radius : {5.0, 30.0}) {
+      LitColumnOptions window, tight;
+      window.tolerance = 1e-5;
+      tight.tolerance = 1e-9;
+      const auto a = renderer_lit_columns(medium, radius, angles, columns, window);
+      const auto b = renderer_lit_columns(medium, radius, angles, columns, tight);
+      for (std::size_t k = 0; k < columns.size(); ++k) {
+        double peak = 0;
+        for (double v : b[k].values) peak = std::max(peak, v);
+        for (std::size_t i = 0; i < angles.size(); ++i) {
+          INFO(a[k].name << " sigma_a " << medium.sigma_a_per_mm << " R0 " << radius << " at "
+                         << angles[i] << ": " << a[k].values[i] << " vs " << b[k].values[i]);
+          if (b[k].values[i] >= 1e-3 * peak)
+            CHECK(a[k].values[i] == Approx(b[k].values[i]).epsilon(1e-5));
+          else
+            CHECK(std::fabs(a[k].values[i] - b[k].values[i]) <= 1e-8 * peak);
+        }
+      }
+    }
 }
 
 TEST_CASE("on a sphere the lit integral of a zonal model agrees with the lit module's "
