@@ -325,10 +325,11 @@ def test_ctrl_c_interrupts_mc():
 
 # Long computations with small results: converting a large one lets threads switch anyway.
 # Each must take well over 0.2 s on a fast machine (10^6 photons: ~0.5 s on a 2-core EPYC
-# VM, where 3e5 took 0.15 s and the check could not tell).
+# VM, where 3e5 took 0.15 s and the check could not tell; the profile at R0 = 4000 mm took
+# 0.198 s there in one CI run, so it is now at 10^4 mm, 2.5× the terms).
 @pytest.mark.parametrize("command,kw", [
     ("mc", dict(sigma_s=1, sigma_a=0.01, radius=5, photons=1000000, samples=10, max_distance=10)),
-    ("profile", dict(sigma_s=100, sigma_a=0, radius=4000, distances=[1, 10])),  # 3e6 terms
+    ("profile", dict(sigma_s=100, sigma_a=0, radius=10000, distances=[1, 10])),  # 7.5e6 terms
 ])
 def test_the_gil_is_released(command, kw):
     ticks, stop = [0], threading.Event()
