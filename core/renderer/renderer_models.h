@@ -86,8 +86,9 @@ std::vector<NamedColumn> renderer_pencil_columns(const Medium& medium, double ra
                                                  const std::vector<RendererColumn>& columns);
 
 // Distant light: B/E0 at angles γ (degrees, [0, 180]) from the direction towards the light,
-// integrated to `tolerance` relative to the flat surface's peak (adaptive Gauss–Kronrod over
-// the angle between entry and exit, Gauss–Legendre over its azimuth). The half-space gives
+// integrated to `tolerance` relative where B ≥ 1e-3 of the flat surface's peak (adaptive
+// Gauss–Kronrod over the angle between entry and exit; over its azimuth the doubled
+// trapezoidal rule on whole rings, Gauss–Kronrod on clipped arcs). The half-space gives
 // Ft(cos γ) cos γ times the model's total for that incidence.
 // Photon beam diffusion's depth integral is the converged one (PbdDepthRule::converged);
 // pbrt's 100 samples (PbdDepthRule::pbrt) stay available as the reference variant: they
