@@ -554,6 +554,10 @@ LitBeamSeries lit_beam_series(const MediumQuantities& q, double eta, double radi
     const double grow =
         std::max(1.5, 1.2 * std::pow(out.tail_estimate / tol_abs, 1 / 2.5));
     count = std::min<std::size_t>(max_terms, static_cast<std::size_t>(count * grow));
+    // Each pass costs ~count²: where the estimate asks for 3/4 of the cap or more, a short
+    // pass would save at most (4/3)² against the cap and usually falls short of it (the
+    // first pass's envelope underestimates), so go to the cap at once.
+    if (4 * count >= 3 * max_terms) count = max_terms;
   }
 }
 
