@@ -215,11 +215,11 @@ double escape_start(double eta, Vec3 w, double ex, double ey) {
 // the nearest source-to-exit distance is ≥ r sqrt(1 − 1/η²) at t ≈ r), beyond on the
 // scale of e^{−τ}. So 8-point Gauss–Legendre on [0, p], [p, 2p], [2p, 4p], … (from
 // [0, 1] when p ≥ 1) up to τ_end = 2 min(max(p, 1), 8), then 16-point Gauss–Laguerre on
-// [τ_end, ∞), where g is smooth and decays. `sqrt_onset`: g starts like sqrt(τ) (single
+// [τ_end, ∞), where g is smooth and decays (scaled to its decay, laguerre_from). `sqrt_onset`: g starts like sqrt(τ) (single
 // scattering's exit Fresnel at the critical angle, t = t1), so the first panel is
 // integrated in y with τ = b y², which makes it smooth.
 constexpr std::size_t kDepthPanelNodes = 8, kDepthTailNodes = 16, kDepthFarNodes = 24;
-constexpr double kFarDepth = 12;
+constexpr double kFarDepth = 6;
 
 // PbdDepthRule::reference: the same integral adaptively, in y = sqrt(τ) (smooth at a
 // sqrt onset, harmless elsewhere) on panels graded geometrically from 1e-12, to 1e-13
@@ -240,19 +240,32 @@ struct NearPass {
   double tau = 0, q = 0;
 };
 
+// ∫_a^∞ e^{−τ} g(τ) dτ by n-point Gauss–Laguerre in x = s (τ − a), s = 1 + λ: where g falls
+// like e^{−λτ} (the dipoles far along the beam: e^{−σtr t}, λ = σtr/σt') the rule then
+// sees e^{−x} times a slowly varying function.
 template <class G>
-double depth_integral(const G& g, double p, bool sqrt_onset, NearPass near, PbdDepthRule rule) {
+double laguerre_from(const G& g, double a, double lambda, const QuadratureRule& rule) {
+  const double s = 1 + lambda, shift = 1 - 1 / s;
+  double sum = 0;
+  for (std::size_t k = 0; k < rule.node.size(); ++k) {
+    const double x = rule.node[k];
+    sum += rule.weight[k] * std::exp(x * shift) * g(a + x / s);
+  }
+  return std::exp(-a) * sum / s;
+}
+
+template <class G>
+double depth_integral(const G& g, double p, bool sqrt_onset, NearPass near, double lambda,
+                      PbdDepthRule rule) {
   if (rule == PbdDepthRule::reference) return depth_integral_reference(g);
   static const QuadratureRule& gl = gauss_legendre(kDepthPanelNodes);
   static const QuadratureRule& lag = gauss_laguerre(kDepthTailNodes);
   static const QuadratureRule& far = gauss_laguerre(kDepthFarNodes);
   // A far exit without a close pass: g varies on scales ≥ 0.6 p, slower than e^{−τ}, and
-  // Gauss–Laguerre alone integrates it (its error goes like (n!)²/(2n)! times g's
-  // derivatives, ~1e-13 for g ~ e^{−τ} at n = 24).
+  // Gauss–Laguerre alone, scaled to g's decay, integrates it (measured ≤ 1.2e-8 relative
+  // from p = 6 on; 20 points from p = 3 were 1.8e-6 off, so not there).
   if (!sqrt_onset && p >= kFarDepth && !(near.tau > 2 * near.q)) {
-    double sum = 0;
-    for (std::size_t k = 0; k < kDepthFarNodes; ++k) sum += far.weight[k] * g(far.node[k]);
-    return sum;
+    return laguerre_from(g, 0, lambda, far);
   }
   // The panels' end: past the near-exit structure (τ ≈ p) and a mean free path on.
   const double end = std::fmax(2.0, std::fmin(2 * p, 16.0));
@@ -289,9 +302,7 @@ double depth_integral(const G& g, double p, bool sqrt_onset, NearPass near, PbdD
     }
     sum += panel;
   }
-  double tail = 0;
-  for (std::size_t k = 0; k < kDepthTailNodes; ++k) tail += lag.weight[k] * g(end + lag.node[k]);
-  return sum + std::exp(-end) * tail;
+  return sum + laguerre_from(g, end, lambda, lag);
 }
 
 // The beam t ω (from t_start on, in τ) passes the exit closest at t = exit·ω.
@@ -308,7 +319,8 @@ double ms_converged(const PbdConstants& c, Vec3 w, Vec3 exit, PbdDepthRule rule)
     const double px = exit.x - t * w.x, py = exit.y - t * w.y;
     return dipole_exitance(c, px * px + py * py, -t * w.z, t);
   };
-  return c.rho * c.rho * depth_integral(g, c.sigma_t * r, false, near_pass(c, w, exit, 0), rule);
+  return c.rho * c.rho * depth_integral(g, c.sigma_t * r, false, near_pass(c, w, exit, 0),
+                                             c.sigma_tr / c.sigma_t, rule);
 }
 
 double ss_converged(const PbdConstants& c, Vec3 w, Vec3 exit, PbdDepthRule rule) {
@@ -323,7 +335,7 @@ double ss_converged(const PbdConstants& c, Vec3 w, Vec3 exit, PbdDepthRule rule)
     return single_exitance(c, d, z / d);
   };
   return c.rho * std::exp(-c.sigma_t * t1) *
-         depth_integral(g, c.sigma_t * std::fmax(r, t1), true, near_pass(c, w, exit, t1),
+         depth_integral(g, c.sigma_t * std::fmax(r, t1), true, near_pass(c, w, exit, t1), 1,
                         rule);
 }
 
