@@ -271,7 +271,24 @@ TEST_CASE("render and screenshot take --light", "[viewer][render][light][cli]") 
   REQUIRE(cli::run({"screenshot", "--material", "Skin1", "--radius", "10", "--width", "700",
                     "--height", "440", "--light", "60", "--out", shot},
                    out2, err2) == 0);
-  CHECK(read_png(shot, w, h).size() == 700u * 440u * 4u);
+  const std::vector<unsigned char> point_shot = read_png(shot, w, h);
+  CHECK(point_shot.size() == 700u * 440u * 4u);
+  // The window's Model panel from the command line: another model draws other curves
+  // (and names them in the legends).
+  const std::string beam_shot = std::string(SSS_TEST_OUTPUT_DIR) + "/screenshot_light_beam.png";
+  std::ostringstream out3, err3;
+  REQUIRE(cli::run({"screenshot", "--material", "Skin1", "--radius", "10", "--width", "700",
+                    "--height", "440", "--light", "60", "--source", "beam", "--boundary",
+                    "robin", "--out", beam_shot},
+                   out3, err3) == 0);
+  const std::vector<unsigned char> beam = read_png(beam_shot, w, h);
+  REQUIRE(beam.size() == point_shot.size());
+  CHECK(beam != point_shot);
+  std::ostringstream out4, err4;
+  CHECK(cli::run({"screenshot", "--material", "Skin1", "--radius", "10", "--width", "700",
+                  "--height", "440", "--source", "line", "--out", beam_shot},
+                 out4, err4) != 0);
+  CHECK_THAT(err4.str(), Catch::Contains("--source") && Catch::Contains("point, beam"));
 }
 
 TEST_CASE("lit_frame_milliseconds renders frames with a moving light", "[viewer][render][light]") {

@@ -29,13 +29,15 @@ SYNOPSIS
                             --radius R [--eta E] --width W --height H --out FILE.png
                             [--exposure EV] [--light THETA] [--backend cpu|opencl]
                             [--precision double|float] [--device N]
+                            [--source point|beam] [--boundary extrapolated|robin]
 
 DESCRIPTION
     Runs the explorer's own panels and renderers offscreen through OSMesa for a few
     frames, computing synchronously, and writes the window as it would appear. Options
     as for `render`; with --light the sphere view is in its distant-light mode (the light
     THETA degrees from the view direction, towards the top) and the terminator plots
-    stand beside the profiles.
+    stand beside the profiles. --source and --boundary choose the exact model as for
+    `profile` (the window's Model panel).
 )";
 
 const char* const kRenderHelp = R"(NAME
@@ -181,7 +183,9 @@ const std::vector<std::string> kSceneOptions = {"material", "sigma-s",   "sigma-
 
 int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded("screenshot", err, [&] {
-    const Arguments a(args, kSceneOptions, {"help"});
+    std::vector<std::string> options = kSceneOptions;
+    options.insert(options.end(), {"source", "boundary"});
+    const Arguments a(args, options, {"help"});
     if (a.has("help")) {
       out << kScreenshotHelp;
       return 0;
@@ -204,6 +208,7 @@ int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std:
     p.backend = sc.backend == "opencl";
     p.precision = sc.precision == "float";
     p.device = std::max(0, sc.device);
+    p.model = resolve_model(a);
     if (sc.light_polar_deg) {
       p.sphere_source = ui::ExplorerParams::distant_light;
       p.light_polar_deg = static_cast<float>(*sc.light_polar_deg);
