@@ -220,6 +220,7 @@ double escape_start(double eta, Vec3 w, double ex, double ey) {
 // integrated in y with τ = b y², which makes it smooth.
 constexpr std::size_t kDepthPanelNodes = 8, kDepthTailNodes = 16, kDepthFarNodes = 24;
 constexpr double kFarDepth = 6;
+constexpr std::size_t kSingleFarNodes = 24;
 
 // PbdDepthRule::reference: the same integral adaptively, in y = sqrt(τ) (smooth at a
 // sqrt onset, harmless elsewhere) on panels graded geometrically from 1e-12, to 1e-13
@@ -266,6 +267,19 @@ double depth_integral(const G& g, double p, bool sqrt_onset, NearPass near, doub
   // from p = 6 on; 20 points from p = 3 were 1.8e-6 off, so not there).
   if (!sqrt_onset && p >= kFarDepth && !(near.tau > 2 * near.q)) {
     return laguerre_from(g, 0, lambda, far);
+  }
+  // Single scattering away from the entry (p ≥ 1) without a close pass: its sqrt onset
+  // spreads over τ ~ p while the integrand is gone by τ ~ 25 (e^{−2τ}); in y = sqrt(τ),
+  // e^{−y²} 2y g(y²) is smooth, and Gauss–Legendre on y ∈ [0, 5.5] integrates it.
+  static const QuadratureRule& onset = gauss_legendre(kSingleFarNodes);
+  if (sqrt_onset && p >= kFarDepth && !(near.tau > 2 * near.q)) {
+    constexpr double kTop = 5.5;
+    double sum = 0;
+    for (std::size_t k = 0; k < kSingleFarNodes; ++k) {
+      const double y = 0.5 * kTop * (1 + onset.node[k]);
+      sum += onset.weight[k] * 0.5 * kTop * 2 * y * std::exp(-y * y) * g(y * y);
+    }
+    return sum;
   }
   // The panels' end: past the near-exit structure (τ ≈ p) and a mean free path on.
   const double end = std::fmax(2.0, std::fmin(2 * p, 16.0));
