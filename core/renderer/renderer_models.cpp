@@ -129,8 +129,12 @@ Vec3 refracted(Vec3 to_light, Vec3 n, double mu, double eta) {
 // arc ends where μ_i = 0 (h ~ μ², not periodic): adaptive Gauss–Kronrod. The oblique kernels
 // are sharply directional at the exit's scale (photon beam diffusion needs 16–64 intervals
 // there at 1e-6; 16 fixed Gauss–Legendre nodes were 1e-5 off).
+// `jump` in (0, φmax): the integrand jumps there; both sides by adaptive Gauss–Kronrod.
 template <class F>
-double arc_integral(const F& f, double phi_max, double rel_tol, double abs_tol) {
+double arc_integral(const F& f, double phi_max, double rel_tol, double abs_tol,
+                    double jump = -1) {
+  if (jump > 0 && jump < phi_max)
+    return adaptive_kronrod(f, {0.0, jump, phi_max}, rel_tol, abs_tol).value;
   if (phi_max < M_PI) return adaptive_kronrod(f, {0.0, phi_max}, rel_tol, abs_tol).value;
   constexpr std::size_t kFirst = 8, kMost = 512;
   double sum = 0.5 * (f(0.0) + f(M_PI));
@@ -144,6 +148,27 @@ double arc_integral(const F& f, double phi_max, double rel_tol, double abs_tol) 
     if (done) break;
   }
   return value;
+}
+
+// The directional dipole changes its real source's distance where μ0 = −n_o·ω12 changes
+// sign (directional_dipole.cpp: d_r² = r² + (1/(3σt'))² behind it), a jump on a ring
+// wherever the kernel is not negligible there (R0 of a few transport lengths). With n_o = ẑ,
+// x_i at angle θ from the exit and μ = n_i·L its incidence cosine,
+//   μ0(μ) = (cos γ − μ cos θ)/η + cos θ cos θt(μ),  cos θt = sqrt(1 − (1 − μ²)/η²),
+// whose derivative (cos θ/η)(μ/(η cos θt) − 1) has the sign of −cos θ: one root μ* at most,
+// and squared, cos²θ (η² − 1) = cos²γ − 2 μ* cos θ cos γ. The azimuth of μ* on the ring
+// (μ = cos θ cos γ + sin θ sin γ cos φ), or −1 when it has none.
+double backlit_switch_phi(double theta, double gamma, double eta) {
+  const double ct = std::cos(theta), st = std::sin(theta), cg = std::cos(gamma), sg = std::sin(gamma);
+  if (!(std::fabs(ct * cg) > 1e-300) || !(st * sg > 0)) return -1;
+  const double mu = (cg * cg - ct * ct * (eta * eta - 1)) / (2 * ct * cg);
+  if (!(mu > 0 && mu <= 1)) return -1;
+  const double cos_t = std::sqrt(std::max(0.0, 1 - (1 - mu * mu) / (eta * eta)));
+  const double mu0 = (cg - mu * ct) / eta + ct * cos_t;
+  if (!(std::fabs(mu0) <= 1e-9)) return -1;  // a root of the squared form only
+  const double cos_phi = (mu - ct * cg) / (st * sg);
+  if (!(cos_phi > -1 && cos_phi < 1)) return -1;
+  return std::acos(cos_phi);
 }
 
 // B/E0 on the sphere at γ: R0² ∫∫ E h(μ_i) sin θ dθ dφ over the lit entry points, θ the
@@ -175,11 +200,13 @@ double sphere_lit(const RendererMedium& m, RendererColumn c, PbdPart part, PbdDe
       return entering_power_density(eta, mu) *
              oriented_exitance(m, c, x_i, n_i, w, x_o, n_o, part, rule);
     };
-    // The ring's share of the tolerances: a quarter of the relative one, and of the
-    // absolute one per unit θ (ring(θ) = 2 R0² sin θ × the arc integral).
+    // The ring's share of the tolerances: half of the relative one, and of the absolute
+    // one per unit θ (ring(θ) = 2 R0² sin θ × the arc integral).
     const double scale = 2 * st * radius * radius;
     const double arc_abs = scale > 0 ? 0.5 * abs_tol / (M_PI * scale) : 0;
-    return scale * arc_integral(at, phi_max, 0.5 * rel_tol, arc_abs);  // both sides of φ = 0
+    const double jump = c == RendererColumn::directional_dipole
+                            ? backlit_switch_phi(theta, gamma, eta) : -1;
+    return scale * arc_integral(at, phi_max, 0.5 * rel_tol, arc_abs, jump);  // both sides of φ = 0
   };
   const double lo = std::max(0.0, gamma - M_PI / 2), hi = std::min(M_PI, gamma + M_PI / 2);
   if (!(hi > lo)) return 0;
