@@ -530,6 +530,9 @@ LitBeamSeries lit_beam_series(const MediumQuantities& q, double eta, double radi
                               std::size_t max_terms, const std::atomic<bool>* cancel) {
   std::size_t count = std::min<std::size_t>(
       max_terms, 64 + static_cast<std::size_t>(4 * radius_mm / q.z0_mm));
+  // A first guess of half the cap or more: the m^{-3.5} tail has not converged there on
+  // any case measured (the passes below then go to the cap), so start at the cap.
+  if (2 * count >= max_terms) count = max_terms;
   LitBeamSeries out;
   for (int pass = 0;; ++pass) {
     const SurfaceFactors f = surface_factors(q, radius_mm, boundary, count);
