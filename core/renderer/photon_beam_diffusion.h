@@ -42,8 +42,10 @@ enum class PbdDepthRule {
   pbrt,       // pbrt-v4's kPbrtDepthSamples midpoint samples in u = 1 − e^{−σt' t}: off the
               // integral by 1e-4..1e-3 (the integrand is (1 − u)^{σtr/σt'} at u → 1), and
               // finite at r = 0 where the integral is not
-  converged,  // the integral itself to ~1e-9 relative, with 24–100 nodes (photon_beam_diffusion.cpp)
-  reference,  // the integral adaptively to ~1e-13 relative: slow, for tests and the bench
+  converged,  // the integral itself, 24–100 nodes (photon_beam_diffusion.cpp): multiple
+              // scattering to ~2e-8 relative (8e-8 at η = 1), single scattering to ~1e-6
+              // of the total next to the entry (1e-5 at η = 1)
+  reference,  // the integral adaptively to ~1e-13 relative: slow, for the tests
 };
 
 // Both parts of the oblique form at once, for hot loops: the constants derived once and
