@@ -215,9 +215,10 @@ double escape_start(double eta, Vec3 w, double ex, double ey) {
 // the nearest source-to-exit distance is ≥ r sqrt(1 − 1/η²) at t ≈ r), beyond on the
 // scale of e^{−τ}. So 8-point Gauss–Legendre on [0, p], [p, 2p], [2p, 4p], … (from
 // [0, 1] when p ≥ 1) up to τ_end = 2 min(max(p, 1), 8), then 16-point Gauss–Laguerre on
-// [τ_end, ∞), where g is smooth and decays (scaled to its decay, laguerre_from). `sqrt_onset`: g starts like sqrt(τ) (single
-// scattering's exit Fresnel at the critical angle, t = t1), so the first panel is
-// integrated in y with τ = b y², which makes it smooth.
+// [τ_end, ∞), where g is smooth and decays (scaled to its decay, laguerre_from); far exits
+// (p ≥ kFarDepth) without a close pass by one rule each (below). `sqrt_onset`: g starts
+// like sqrt(τ) (single scattering's exit Fresnel at the critical angle, t = t1), so the
+// first panel is integrated in y with τ = b y², which makes it smooth.
 constexpr std::size_t kDepthPanelNodes = 8, kDepthTailNodes = 16, kDepthFarNodes = 24;
 constexpr double kFarDepth = 6;
 constexpr std::size_t kSingleFarNodes = 24;
@@ -262,17 +263,16 @@ double depth_integral(const G& g, double p, bool sqrt_onset, NearPass near, doub
   static const QuadratureRule& gl = gauss_legendre(kDepthPanelNodes);
   static const QuadratureRule& lag = gauss_laguerre(kDepthTailNodes);
   static const QuadratureRule& far = gauss_laguerre(kDepthFarNodes);
-  // A far exit without a close pass: g varies on scales ≥ 0.6 p, slower than e^{−τ}, and
-  // Gauss–Laguerre alone, scaled to g's decay, integrates it (measured ≤ 1.2e-8 relative
-  // from p = 6 on; 20 points from p = 3 were 1.8e-6 off, so not there).
-  if (!sqrt_onset && p >= kFarDepth && !(near.tau > 2 * near.q)) {
-    return laguerre_from(g, 0, lambda, far);
-  }
-  // Single scattering away from the entry (p ≥ 1) without a close pass: its sqrt onset
-  // spreads over τ ~ p while the integrand is gone by τ ~ 25 (e^{−2τ}); in y = sqrt(τ),
-  // e^{−y²} 2y g(y²) is smooth, and Gauss–Legendre on y ∈ [0, 5.5] integrates it.
   static const QuadratureRule& onset = gauss_legendre(kSingleFarNodes);
-  if (sqrt_onset && p >= kFarDepth && !(near.tau > 2 * near.q)) {
+  const bool close_pass = near.tau > 2 * near.q;
+  if (p >= kFarDepth && !close_pass) {
+    // A far exit without a close pass: g varies on scales ≥ 0.6 p, slower than e^{−τ}.
+    // Multiple scattering: Gauss–Laguerre alone, scaled to g's decay (measured ≤ 1.2e-8
+    // relative from p = 6 on; 20 points from p = 3 were 1.8e-6 off, so not there).
+    if (!sqrt_onset) return laguerre_from(g, 0, lambda, far);
+    // Single scattering: its sqrt onset spreads over τ ~ p while the integrand is gone by
+    // τ ~ 25 (e^{−2τ}); in y = sqrt(τ), e^{−y²} 2y g(y²) is smooth, and Gauss–Legendre on
+    // y ∈ [0, 5.5] integrates it.
     constexpr double kTop = 5.5;
     double sum = 0;
     for (std::size_t k = 0; k < kSingleFarNodes; ++k) {
@@ -290,7 +290,7 @@ double depth_integral(const G& g, double p, bool sqrt_onset, NearPass near, doub
   edges[n++] = 0;
   for (double b = first; b < end; b *= 2) edges[n++] = b;
   edges[n++] = end;
-  if (near.tau > 2 * near.q && near.tau < end) {
+  if (close_pass && near.tau < end) {
     for (double d = near.q; d < near.tau && n + 2 < 96; d *= 2) {
       edges[n++] = near.tau - d;
       if (near.tau + d < end) edges[n++] = near.tau + d;
@@ -326,13 +326,24 @@ NearPass near_pass(const PbdConstants& c, Vec3 w, Vec3 exit, double t_start) {
   return {c.sigma_t * (along - t_start), c.sigma_t * std::sqrt(std::fmax(0.0, r_sq - along * along))};
 }
 
+// The oblique form's integrands at path length t along the beam t ω: the dipole of the
+// source there (multiple scattering, without ρ'²) and the once-scattered light from there
+// (single scattering, without ρ and the sample weight).
+double multiple_at(const PbdConstants& c, Vec3 w, Vec3 exit, double t) {
+  const double px = exit.x - t * w.x, py = exit.y - t * w.y;
+  return dipole_exitance(c, px * px + py * py, -t * w.z, t);
+}
+
+double single_at(const PbdConstants& c, Vec3 w, Vec3 exit, double t) {
+  const double px = exit.x - t * w.x, py = exit.y - t * w.y;
+  const double z = -t * w.z;
+  const double d = std::sqrt(px * px + py * py + z * z);
+  return single_exitance(c, d, z / d);
+}
+
 double ms_converged(const PbdConstants& c, Vec3 w, Vec3 exit, PbdDepthRule rule) {
   const double r = std::hypot(exit.x, exit.y);
-  const auto g = [&](double tau) {
-    const double t = tau / c.sigma_t;
-    const double px = exit.x - t * w.x, py = exit.y - t * w.y;
-    return dipole_exitance(c, px * px + py * py, -t * w.z, t);
-  };
+  const auto g = [&](double tau) { return multiple_at(c, w, exit, tau / c.sigma_t); };
   return c.rho * c.rho * depth_integral(g, c.sigma_t * r, false, near_pass(c, w, exit, 0),
                                              c.sigma_tr / c.sigma_t, rule);
 }
@@ -341,13 +352,7 @@ double ss_converged(const PbdConstants& c, Vec3 w, Vec3 exit, PbdDepthRule rule)
   const double t1 = escape_start(c.eta, w, exit.x, exit.y);
   if (std::isinf(t1)) return 0;
   const double r = std::hypot(exit.x, exit.y);
-  const auto g = [&](double tau) {
-    const double t = t1 + tau / c.sigma_t;
-    const double px = exit.x - t * w.x, py = exit.y - t * w.y;
-    const double z = -t * w.z;
-    const double d = std::sqrt(px * px + py * py + z * z);
-    return single_exitance(c, d, z / d);
-  };
+  const auto g = [&](double tau) { return single_at(c, w, exit, t1 + tau / c.sigma_t); };
   return c.rho * std::exp(-c.sigma_t * t1) *
          depth_integral(g, c.sigma_t * std::fmax(r, t1), true, near_pass(c, w, exit, t1), 1,
                         rule);
@@ -355,11 +360,7 @@ double ss_converged(const PbdConstants& c, Vec3 w, Vec3 exit, PbdDepthRule rule)
 
 double ms_pbrt(const PbdConstants& c, Vec3 w, Vec3 exit, int n) {
   double sum = 0;
-  for (int i = 0; i < n; ++i) {
-    const double t = unit_depth(i, n) / c.sigma_t;  // path length along the beam
-    const double px = exit.x - t * w.x, py = exit.y - t * w.y;
-    sum += dipole_exitance(c, px * px + py * py, -t * w.z, t);
-  }
+  for (int i = 0; i < n; ++i) sum += multiple_at(c, w, exit, unit_depth(i, n) / c.sigma_t);
   return c.rho * c.rho * sum / n;
 }
 
@@ -367,13 +368,7 @@ double ss_pbrt(const PbdConstants& c, Vec3 w, Vec3 exit, int n) {
   const double t1 = escape_start(c.eta, w, exit.x, exit.y);
   if (std::isinf(t1)) return 0;
   double sum = 0;
-  for (int i = 0; i < n; ++i) {
-    const double t = t1 + unit_depth(i, n) / c.sigma_t;
-    const double px = exit.x - t * w.x, py = exit.y - t * w.y;
-    const double z = -t * w.z;
-    const double d = std::sqrt(px * px + py * py + z * z);
-    sum += single_exitance(c, d, z / d);
-  }
+  for (int i = 0; i < n; ++i) sum += single_at(c, w, exit, t1 + unit_depth(i, n) / c.sigma_t);
   return c.rho * std::exp(-c.sigma_t * t1) * sum / n;
 }
 

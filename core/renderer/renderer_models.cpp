@@ -120,8 +120,6 @@ Vec3 refracted(Vec3 to_light, Vec3 n, double mu, double eta) {
   return (-1.0 / eta) * (to_light - mu * n) - cos_t * n;
 }
 
-// Azimuthal Gauss–Legendre nodes over [0, φmax]: the integrand is smooth there, and the
-// entering power density μ Ft(μ) vanishes like μ² at the lit edge.
 // ∫₀^φmax f(φ) dφ over a ring's lit arc, to max(rel_tol |value|, abs_tol). A whole ring
 // (φmax = π) is half of a smooth periodic function, even about φ = 0: the trapezoidal rule
 // converges geometrically there, and doubling its intervals (8, 16, …, 512) reuses every

@@ -92,7 +92,7 @@ std::vector<NamedColumn> renderer_pencil_columns(const Medium& medium, double ra
 // Ft(cos γ) cos γ times the model's total for that incidence.
 // Photon beam diffusion's depth integral is the converged one (PbdDepthRule::converged);
 // pbrt's 100 samples (PbdDepthRule::pbrt) stay available as the reference variant: they
-// differ by 1e-4..1e-3 and cost ~5× more.
+// differ by 1e-4..1e-3 and cost ~1.5× more (`lit --models pbd`, R0 = 10 mm).
 struct LitColumnOptions {
   double tolerance = 1e-6;
   const std::atomic<bool>* cancel = nullptr;
