@@ -25,6 +25,7 @@ add_library(sss_core STATIC
   sphere/sphere_model.cpp
   sphere/model_series.cpp
   sphere/planar_models.cpp
+  sphere/single_scattering.cpp
   renderer/photon_beam_diffusion.cpp
   renderer/normalized_diffusion.cpp
   renderer/directional_dipole.cpp

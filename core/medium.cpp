@@ -13,15 +13,29 @@ void validate(const Medium& m) {
   require_in_range("sigma_a", m.sigma_a_per_mm, Domain::kSigmaAMin, Domain::kSigmaAMax,
                    "mm^-1");
   require_in_range("eta", m.eta, Domain::kEtaMin, Domain::kEtaMax, "");
+  require_in_range("g", m.g, Domain::kGMin, Domain::kGMax, "");
 }
 
-MediumQuantities derive(const Medium& m) {
+double scattering_per_mm(const Medium& m) { return m.sigma_s_per_mm / (1 - m.g); }
+double extinction_per_mm(const Medium& m) { return scattering_per_mm(m) + m.sigma_a_per_mm; }
+
+const char* diffusion_name(DiffusionCoefficient d) {
+  return d == DiffusionCoefficient::classical ? "classical" : "grosjean";
+}
+
+MediumQuantities derive(const Medium& m, DiffusionCoefficient diffusion) {
   validate(m);
   MediumQuantities q;
   q.sigma_t_per_mm = m.sigma_s_per_mm + m.sigma_a_per_mm;
   q.albedo = m.sigma_s_per_mm / q.sigma_t_per_mm;
-  q.diffusion_mm = 1.0 / (3.0 * q.sigma_t_per_mm);
-  q.sigma_tr_per_mm = std::sqrt(3.0 * m.sigma_a_per_mm * q.sigma_t_per_mm);
+  if (diffusion == DiffusionCoefficient::classical) {
+    q.diffusion_mm = 1.0 / (3.0 * q.sigma_t_per_mm);
+    q.sigma_tr_per_mm = std::sqrt(3.0 * m.sigma_a_per_mm * q.sigma_t_per_mm);
+  } else {
+    q.diffusion_mm = (2 * m.sigma_a_per_mm + m.sigma_s_per_mm) /
+                     (3.0 * q.sigma_t_per_mm * q.sigma_t_per_mm);
+    q.sigma_tr_per_mm = std::sqrt(m.sigma_a_per_mm / q.diffusion_mm);
+  }
   q.z0_mm = 1.0 / q.sigma_t_per_mm;
   const double eta = m.eta;
   q.fresnel_diffuse = -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta;
@@ -50,7 +64,7 @@ void validate_radius(const Medium& m, double radius_mm) {
 std::string to_string(const Medium& m) {
   return "sigma_s=" + format_number(m.sigma_s_per_mm) +
          " mm^-1, sigma_a=" + format_number(m.sigma_a_per_mm) +
-         " mm^-1, eta=" + format_number(m.eta);
+         " mm^-1, eta=" + format_number(m.eta) + (m.g != 0 ? ", g=" + format_number(m.g) : "");
 }
 
 }  // namespace sss

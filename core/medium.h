@@ -13,6 +13,8 @@ struct Domain {
   static constexpr double kSigmaAMax = 10.0;   // mm^-1
   static constexpr double kEtaMin = 1.0;
   static constexpr double kEtaMax = 2.0;
+  static constexpr double kGMin = 0.0;   // Henyey–Greenstein anisotropy (issue #21)
+  static constexpr double kGMax = 0.99;
   static constexpr double kRadiusOverZ0Min = 1.01;  // the source must lie inside the sphere
   static constexpr double kRadiusMax = 1e4;         // mm; infinity means the half-space
   static constexpr double kHalfSpaceDistanceMax = 1e6;  // mm, on the half-space
@@ -22,7 +24,14 @@ struct Medium {
   double sigma_s_per_mm = 1.0;  // reduced scattering σs'
   double sigma_a_per_mm = 0.01; // absorption σa
   double eta = 1.3;             // relative refractive index n_inside/n_outside
+  // Henyey–Greenstein anisotropy of the phase function. The diffusion models see only
+  // σs' (similarity); the terms that follow single scattering use σs = σs'/(1 − g), g.
+  double g = 0.0;
 };
+
+// σs = σs'/(1 − g) and σt = σs + σa: the coefficients of the unreduced transport.
+double scattering_per_mm(const Medium& medium);
+double extinction_per_mm(const Medium& medium);
 
 struct MediumQuantities {
   double sigma_t_per_mm;   // σt' = σs' + σa
@@ -38,8 +47,16 @@ struct MediumQuantities {
 // Throws ParameterError naming the first parameter outside Domain.
 void validate(const Medium& medium);
 
-// Validates, then derives §1's quantities.
-MediumQuantities derive(const Medium& medium);
+// The diffusion coefficient of the exact sphere models (issue #21): classical
+// D = 1/(3σt'), as the paper and [JMLH01], or Grosjean's D = (2σa + σs')/(3σt'²) [HCJ13],
+// which photon beam diffusion uses (equal at σa = 0).
+enum class DiffusionCoefficient { classical, grosjean };
+const char* diffusion_name(DiffusionCoefficient d);  // "classical", "grosjean"
+
+// Validates, then derives §1's quantities; with Grosjean's D, σtr = sqrt(σa/D) and
+// zb = 2AD follow it (z0 = 1/σt' and α' stay).
+MediumQuantities derive(const Medium& medium,
+                        DiffusionCoefficient diffusion = DiffusionCoefficient::classical);
 
 // Smallest radius the sphere model accepts for this medium: 1.01·z0.
 double min_radius_mm(const Medium& medium);

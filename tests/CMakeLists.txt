@@ -12,6 +12,7 @@ add_executable(sss-tests
   core/test_sphere_reference.cpp
   core/sphere/test_model_reference.cpp
   core/sphere/test_sphere_models.cpp
+  core/sphere/test_single_scattering.cpp
   core/test_kelvin_closed_form.cpp
   core/test_domain_grid.cpp
   core/test_extended_reference.cpp
