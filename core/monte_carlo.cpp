@@ -22,7 +22,7 @@ static_assert(sizeof(sss_mc_setup) == 72, "sss_mc_setup layout is shared with th
 void validate(const McOptions& o) {
   require_in_range("sigma-s", o.sigma_s_per_mm, Domain::kSigmaSMin, Domain::kSigmaSMax, "mm^-1");
   require_in_range("sigma-a", o.sigma_a_per_mm, 0.0, Domain::kSigmaAMax, "mm^-1");
-  require_in_range("g", o.g, -0.99, 0.99, "");
+  require_in_range("g", o.g, Domain::kGMin, Domain::kGMax, "");
   require_in_range("eta", o.eta, Domain::kEtaMin, Domain::kEtaMax, "");
   if (o.light == McLight::directional && std::isinf(o.radius_mm))
     throw ParameterError("radius", o.radius_mm,
@@ -62,7 +62,7 @@ void validate(const McOptions& o) {
 
 sss_mc_setup mc_setup(const McOptions& o) {
   sss_mc_setup s{};
-  s.sigma_s = o.sigma_s_per_mm;
+  s.sigma_s = o.sigma_s_per_mm / (1 - o.g);  // σs from σs' (g = 0: the same bits)
   s.sigma_a = o.sigma_a_per_mm;
   s.g = o.g;
   s.eta = o.eta;
@@ -204,7 +204,7 @@ DiffusionRings diffusion_rings(const McOptions& o, const SphereModel& model,
                                   0.9602898564975363};
   static const double kWeight[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
                                     0.1012285362903763};
-  const Medium m{o.sigma_s_per_mm * (1 - o.g), o.sigma_a_per_mm, o.eta};
+  const Medium m{o.sigma_s_per_mm, o.sigma_a_per_mm, o.eta, o.g};
   const McRings rings = mc_rings(o);
   const std::size_t count = rings.inner_mm.size();
   DiffusionRings d;

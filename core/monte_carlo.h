@@ -25,8 +25,10 @@ namespace sss {
 enum class McLight { pencil, directional };
 
 struct McOptions {
-  double sigma_s_per_mm = 1, sigma_a_per_mm = 0.01;  // σs (σs' when g = 0)
-  double g = 0;                                       // Henyey–Greenstein; 0 isotropic
+  // σs' (reduced, as everywhere in the program: issue #21); the walk scatters with
+  // σs = σs'/(1 − g).
+  double sigma_s_per_mm = 1, sigma_a_per_mm = 0.01;
+  double g = 0;  // Henyey–Greenstein, in [0, 0.99]; 0 isotropic
   double eta = 1.3;
   double radius_mm = 10;                              // inf: the half-space (pencil only)
   McLight light = McLight::pencil;
@@ -98,7 +100,7 @@ double ring_area_mm2(double radius_mm, double inner_mm, double outer_mm);
 McResult mc_estimate(const McOptions& options, const McTally& tally);
 
 // The diffusion solutions as the Monte Carlo measures them, averaged over each ring's area
-// by 8-point Gauss–Legendre, with σs' = σs(1 − g). Pencil: T0 α' R (T0 the entry's
+// by 8-point Gauss–Legendre, for the medium (σs', σa, η, g). Pencil: T0 α' R (T0 the entry's
 // transmittance, α' = σs'/σt'); on the half-space exact = dipole = the planar dipole.
 // Directional: B/E0 of core/lighting/distant_light.h. exact and dipole are NaN for every
 // ring when R0 < 1.01 z0 (no sphere solution; `note` says so).

@@ -12,6 +12,7 @@
 #include "numerics/parallel_for.h"
 #include "sphere/model_series.h"
 #include "sphere/planar_models.h"
+#include "sphere/single_scattering.h"
 
 namespace sss {
 namespace {
@@ -43,7 +44,8 @@ void fill_dipoles(const MediumQuantities& q, double radius_mm, Profile& p) {
   }
 }
 
-void fill_half_space(const SphereModel& model, Profile& p) {
+void fill_half_space(SphereModel model, Profile& p) {
+  model.single_scattering = false;  // added after (add_single_scattering)
   if (model == SphereModel{}) {
     // The planar dipole is the exact solution of the flat problem (PHYSICS.md §2).
     p.exact = p.planar_dipole;
@@ -212,6 +214,24 @@ void fill_beams(const ProfileOptions& options, SeriesSummer& summer,
   }
 }
 
+// The single-scattering term (sphere/single_scattering.h) added to the exact column, per
+// unit α' like the column: value/α'. Its profile diverges at s = 0 like the beam's, so the
+// peak becomes the largest value computed.
+void add_single_scattering(const std::vector<Medium>& channels, std::vector<Profile>& profiles,
+                           const std::atomic<bool>* cancel) {
+  for (std::size_t ch = 0; ch < profiles.size(); ++ch) {
+    Profile& p = profiles[ch];
+    const double per_alpha = 1 / p.quantities.albedo;
+    parallel_for(p.distance_mm.size(), [&](std::size_t i) {
+      const SingleScatteringValue v = pencil_single_scattering(
+          channels[ch], p.radius_mm, p.distance_mm[i], kSingleScatteringTolerance);
+      p.exact[i] += per_alpha * v.value;
+      p.exact_error[i] += per_alpha * v.error;
+    }, cancel);
+    for (double v : p.exact) p.peak = std::max(p.peak, v);
+  }
+}
+
 }  // namespace
 
 double max_distance_mm(double radius_mm) {
@@ -227,35 +247,43 @@ std::vector<Profile> sphere_profiles(const std::vector<Medium>& channels, double
                                      const ProfileOptions& options, SeriesSummer* summer) {
   std::vector<Profile> profiles(channels.size());
   for (std::size_t ch = 0; ch < channels.size(); ++ch) {
-    profiles[ch].quantities = derive(channels[ch]);
+    // The exact model's quantities (its diffusion coefficient); the dipoles keep [JMLH01]'s.
+    profiles[ch].quantities = derive(channels[ch], options.model.diffusion);
     validate_radius(channels[ch], radius_mm);
   }
   validate_options(options);
   const double max_distance = max_distance_mm(radius_mm);
-  if (options.model.source == SourceModel::beam) {
-    // The beam's sources touch the surface at entry (and at the far pole): its profile
-    // diverges there, so s = 0 and s = πR0 are refused.
+  if (diverges_at_ends(options.model)) {
+    // The beam's sources touch the surface at entry (and at the far pole), and single
+    // scattering happens along the beam: the profile diverges there, so s = 0 and s = πR0
+    // are refused.
+    const char* what = options.model.source == SourceModel::beam ? "the beam source" : "single scattering";
     for (double s : distances_mm)
       if (!(s > 0 && s < max_distance))
         throw ParameterError("distance", s,
-                             "(0, " + format_number(max_distance) +
-                                 ") mm for the beam source, whose profile diverges where the beam "
-                                 "enters and leaves",
+                             "(0, " + format_number(max_distance) + ") mm for " + what +
+                                 ", whose profile diverges where the beam enters and leaves",
                              "mm");
   }
   for (double s : distances_mm) require_in_range("distance", s, 0.0, max_distance, "mm");
   for (Profile& p : profiles) {
     p.radius_mm = radius_mm;
     p.distance_mm = distances_mm;
-    if (options.dipoles || std::isinf(radius_mm)) fill_dipoles(p.quantities, radius_mm, p);
+  }
+  for (std::size_t ch = 0; ch < profiles.size(); ++ch) {
+    Profile& p = profiles[ch];
+    if (options.dipoles || std::isinf(radius_mm)) fill_dipoles(derive(channels[ch]), radius_mm, p);
     if (std::isinf(radius_mm)) fill_half_space(options.model, p);
   }
-  if (profiles.empty() || std::isinf(radius_mm)) return profiles;
-  CpuSeriesSummer cpu;
-  if (options.model.source == SourceModel::beam)
-    fill_beams(options, summer ? *summer : cpu, profiles);
-  else
-    fill_spheres(options, summer ? *summer : cpu, profiles);
+  if (profiles.empty()) return profiles;
+  if (!std::isinf(radius_mm)) {
+    CpuSeriesSummer cpu;
+    if (options.model.source == SourceModel::beam)
+      fill_beams(options, summer ? *summer : cpu, profiles);
+    else
+      fill_spheres(options, summer ? *summer : cpu, profiles);
+  }
+  if (options.model.single_scattering) add_single_scattering(channels, profiles, options.cancel);
   return profiles;
 }
 

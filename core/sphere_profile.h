@@ -38,6 +38,9 @@ constexpr double kBeamToleranceFloor = 1e-10;
 // Relative target of the beam's free term (a depth integral per sample): far inside the
 // series' floor, and a free term known to 1e-10 of itself resolves it wherever it shows.
 constexpr double kBeamFreeTolerance = 1e-10;
+// Relative target of the single-scattering term's depth integral per sample (model
+// option +ss): the same as the beam's free term, for the same reason.
+constexpr double kSingleScatteringTolerance = 1e-10;
 
 struct Profile {
   MediumQuantities quantities;

@@ -50,11 +50,11 @@ SphereTable make_sphere_table(const std::vector<Medium>& rgb, double radius_mm,
   }
   // The geodesic distance may not pass the antipode, π R0 as validated.
   if (theta_max_rad == M_PI) distances.back() = max_distance_mm(radius_mm);
-  // The beam's profile diverges where the ray enters and leaves, s = 0 and s = π R0 (the
-  // core refuses both): the entry point's sample takes the value of the first positive
+  // The beam's profile (and single scattering) diverges where the ray enters and leaves,
+  // s = 0 and s = π R0 (the core refuses both): the entry point's sample takes the value of the first positive
   // one, R0 θ_max/(N−1)², so the shader's lookup stays finite and the peak below is that
   // sample's; the antipode's, on a table over [0, π], that of the sample before it.
-  if (options.model.source == SourceModel::beam) {
+  if (diverges_at_ends(options.model)) {
     distances[0] = distances[1];
     if (theta_max_rad == M_PI) distances.back() = distances[table.samples - 2];
   }

@@ -254,8 +254,10 @@ void flat_model_exitance(const SphereModel& model, double eta, LitProfile& p) {
     } else {
       const double mu = std::sin((90 - p.angle_deg[i]) * kDegree);
       const double k = q.sigma_tr_per_mm;
-      p.exact[i] = entering_power_density(eta, mu) * q.albedo * std::exp(-k * q.z0_mm) /
-                   (1 + k * q.zb_mm);
+      const double total = model.boundary == BoundaryModel::robin
+                               ? std::exp(-k * q.z0_mm) / (1 + k * q.zb_mm)
+                               : half_space_total(q);
+      p.exact[i] = entering_power_density(eta, mu) * q.albedo * total;
     }
   }
 }
@@ -311,9 +313,17 @@ KernelIntegral lit_kernel_integral(const std::function<double(double theta_rad)>
 std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double radius_mm,
                                      const std::vector<double>& angles_deg,
                                      const LitOptions& options, SeriesSummer* summer) {
+  if (options.model.single_scattering)
+    throw std::invalid_argument(
+        "single scattering is not computed under the distant light yet (issue #21): it is "
+        "a term of the pencil beam's profile only");
   std::vector<LitProfile> out(channels.size());
+  // The exact model's quantities (its diffusion coefficient); the dipole columns and
+  // `local` keep [JMLH01]'s.
+  std::vector<MediumQuantities> dipole_q(channels.size());
   for (std::size_t ch = 0; ch < channels.size(); ++ch) {
-    out[ch].quantities = derive(channels[ch]);
+    out[ch].quantities = derive(channels[ch], options.model.diffusion);
+    dipole_q[ch] = derive(channels[ch]);
     validate_radius(channels[ch], radius_mm);
     if (ch > 0 && channels[ch].eta != channels[0].eta)
       throw ParameterError("eta", channels[ch].eta,
@@ -327,11 +337,12 @@ std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double
   const double eta = channels[0].eta;
   const std::size_t n = angles_deg.size();
 
-  for (LitProfile& p : out) {
+  for (std::size_t ch = 0; ch < out.size(); ++ch) {
+    LitProfile& p = out[ch];
     p.radius_mm = radius_mm;
     p.angle_deg = angles_deg;
     p.local.resize(n);
-    const double total = p.quantities.albedo * half_space_total(p.quantities);
+    const double total = dipole_q[ch].albedo * half_space_total(dipole_q[ch]);
     for (std::size_t i = 0; i < n; ++i) {
       // cos γ as sin(90° − γ): exactly 0 at the terminator, and accurate near it.
       const double mu = std::sin((90 - angles_deg[i]) * kDegree);
@@ -391,14 +402,13 @@ std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double
   std::vector<std::exception_ptr> failed(jobs.size());
   parallel_for(jobs.size(), [&](std::size_t k) {
     const std::size_t j = jobs[k], ch = j / kColumns;
-    const MediumQuantities& q = out[ch].quantities;
     try {
       const KernelCoefficients a =
           j % kColumns == 0
-              ? point_kernel_coefficients(q, radius_mm, options.model.boundary, weight,
-                                          series_tol[ch], options.cancel)
+              ? point_kernel_coefficients(out[ch].quantities, radius_mm, options.model.boundary,
+                                          weight, series_tol[ch], options.cancel)
               : dipole_kernel_coefficients(
-                    q, radius_mm, j % kColumns == 1 ? DipoleDistance::sphere : DipoleDistance::chord,
+                    dipole_q[ch], radius_mm, j % kColumns == 1 ? DipoleDistance::sphere : DipoleDistance::chord,
                     weight, series_tol[ch], options.cancel);
       series[j] = funk_hecke_series(a, eta, series_tol[ch], options.cancel);
     } catch (...) {
@@ -488,8 +498,9 @@ std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double
   auto dipoles_at = [&](std::size_t k) {
     const std::size_t i = shadow[k];
     const ThetaNodes nodes = theta_nodes(eta, angles_deg[i] * kDegree, width, h_tol);
-    for (LitProfile& p : out) {
-      const MediumQuantities& q = p.quantities;
+    for (std::size_t ch = 0; ch < out.size(); ++ch) {
+      LitProfile& p = out[ch];
+      const MediumQuantities& q = dipole_q[ch];
       const double scale = q.albedo * radius_mm * radius_mm;
       p.dipole[i] = scale * integrate_kernel(nodes, [&](const SurfacePoint& sp) {
                               return sphere_dipole(q, radius_mm, sp);

@@ -21,7 +21,9 @@ std::optional<BoundaryModel> boundary_from_name(const std::string& name) {
 }
 
 std::string model_label(const SphereModel& m) {
-  return std::string(source_name(m.source)) + "/" + boundary_name(m.boundary);
+  return std::string(source_name(m.source)) + "/" + boundary_name(m.boundary) +
+         (m.diffusion == DiffusionCoefficient::grosjean ? "/grosjean" : "") +
+         (m.single_scattering ? "+ss" : "");
 }
 
 std::string model_description(const SphereModel& m) {
@@ -31,7 +33,17 @@ std::string model_description(const SphereModel& m) {
   const std::string boundary = m.boundary == BoundaryModel::extrapolated
                                    ? "extrapolated boundary (fluence 0 on R0 + zb)"
                                    : "partial-current (Robin) boundary on R0, J = fluence/(2A)";
-  return source + "; " + boundary;
+  return source + "; " + boundary +
+         (m.diffusion == DiffusionCoefficient::grosjean
+              ? "; Grosjean's diffusion coefficient D = (2 sigma_a + sigma_s')/(3 sigma_t'^2)"
+              : "") +
+         (m.single_scattering
+              ? "; plus single scattering (exact geometry, Henyey-Greenstein phase with g)"
+              : "");
+}
+
+bool diverges_at_ends(const SphereModel& m) {
+  return m.source == SourceModel::beam || m.single_scattering;
 }
 
 std::vector<SphereModel> all_sphere_models() {

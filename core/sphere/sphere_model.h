@@ -8,11 +8,17 @@
 //                 entering (t the path length inside, to where the ray leaves the sphere)
 //   extrapolated  Φ = 0 on r = R0 + zb, exitance J = −D ∂Φ/∂r at R0 (the paper)
 //   robin         the partial-current condition Φ + 2AD ∂Φ/∂r = 0 on r = R0, J = Φ/(2A)
+//   grosjean      Grosjean's diffusion coefficient D = (2σa + σs')/(3σt'²) [HCJ13] for
+//                 the series and free terms instead of 1/(3σt') (medium.h)
+//   +ss           the single-scattering term added (sphere/single_scattering.h; issue #21):
+//                 exact geometry, HG phase with the medium's g, unreduced σs and σt
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "medium.h"
 
 namespace sss {
 
@@ -22,8 +28,11 @@ enum class BoundaryModel { extrapolated, robin };
 struct SphereModel {
   SourceModel source = SourceModel::point;
   BoundaryModel boundary = BoundaryModel::extrapolated;
+  bool single_scattering = false;
+  DiffusionCoefficient diffusion = DiffusionCoefficient::classical;
   bool operator==(const SphereModel& o) const {
-    return source == o.source && boundary == o.boundary;
+    return source == o.source && boundary == o.boundary &&
+           single_scattering == o.single_scattering && diffusion == o.diffusion;
   }
   bool operator!=(const SphereModel& o) const { return !(*this == o); }
 };
@@ -33,13 +42,18 @@ const char* boundary_name(BoundaryModel b);  // "extrapolated", "robin"
 std::optional<SourceModel> source_from_name(const std::string& name);
 std::optional<BoundaryModel> boundary_from_name(const std::string& name);
 
-// "point/extrapolated", "beam/robin", ...: the short label of plots and tables.
+// "point/extrapolated", "beam/robin+ss", "beam/robin/grosjean+ss", ...: the short label
+// of plots and tables.
 std::string model_label(const SphereModel& m);
 // One line for the `#` metadata and the status line, e.g. "beam of sources along the
 // refracted ray; partial-current (Robin) boundary on R0, J = Φ/(2A)".
 std::string model_description(const SphereModel& m);
 
-// The four combinations, the paper's first.
+// Whether the pencil profile diverges where the beam enters and leaves, s = 0 and s = πR0
+// (the beam of sources, single scattering): distances there are refused.
+bool diverges_at_ends(const SphereModel& m);
+
+// The four source × boundary combinations (no single scattering), the paper's first.
 std::vector<SphereModel> all_sphere_models();
 
 }  // namespace sss

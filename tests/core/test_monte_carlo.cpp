@@ -428,9 +428,8 @@ TEST_CASE("Monte Carlo under a distant light: the diffusion columns are B/E0 ave
     CHECK(d.exact[i] == Approx(p.exact[i]).epsilon(1e-7));
     CHECK(d.dipole[i] == Approx(p.dipole[i]).epsilon(1e-7));
   }
-  // g ≠ 0: the models see σs' = σs (1 − g).
+  // g ≠ 0: the diffusion models see only σs' (the options' sigma_s), not g.
   McOptions g = o;
-  g.sigma_s_per_mm = 2;
   g.g = 0.5;
   const DiffusionRings dg = diffusion_rings(g);
   for (std::size_t i = 0; i < 3; ++i) CHECK(dg.exact[i] == Approx(d.exact[i]).epsilon(1e-12));

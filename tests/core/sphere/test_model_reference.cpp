@@ -31,8 +31,9 @@ struct ModelReferenceRow {
   double est_rel_err = 0;
 };
 
-std::vector<ModelReferenceRow> load_model_reference() {
-  const std::string path = std::string(SSS_TEST_DATA_DIR) + "/model_reference.csv";
+std::vector<ModelReferenceRow> load_model_reference(const std::string& file,
+                                                    DiffusionCoefficient diffusion) {
+  const std::string path = std::string(SSS_TEST_DATA_DIR) + "/" + file;
   std::vector<ModelReferenceRow> rows;
   for (const auto& f :
        csv_rows(path, "model,sigma_s,sigma_a,eta,radius_mm,distance_mm,value,est_rel_err", 8)) {
@@ -46,6 +47,7 @@ std::vector<ModelReferenceRow> load_model_reference() {
     REQUIRE(source.has_value());
     REQUIRE(boundary.has_value());
     r.model = {*source, *boundary};
+    r.model.diffusion = diffusion;
     r.medium = {std::strtod(f[1].c_str(), nullptr), std::strtod(f[2].c_str(), nullptr),
                 std::strtod(f[3].c_str(), nullptr)};
     r.radius_mm = std::strtod(f[4].c_str(), nullptr);  // "inf" reads as +inf
@@ -72,12 +74,13 @@ std::string where(const ModelReferenceRow& r) {
   return buf;
 }
 
-}  // namespace
-
-TEST_CASE("source and boundary models match the independent mpmath reference",
-          "[core][sphere][reference][model]") {
-  const std::vector<ModelReferenceRow> rows = load_model_reference();
-  REQUIRE(rows.size() >= 100);
+// Every row of `file` against sphere_profile with the row's model and `diffusion`: the
+// error estimate honest at every row, and the relative contract where the reference is at
+// least `relative_from` of its case's largest value (0: every row at s ≥ 0.5 mm).
+void check_models_against(const std::string& file, DiffusionCoefficient diffusion,
+                          std::size_t min_rows, double relative_from) {
+  const std::vector<ModelReferenceRow> rows = load_model_reference(file, diffusion);
+  REQUIRE(rows.size() >= min_rows);
 
   // One profile per (model, medium, radius): the rows of a case in file order.
   std::map<std::string, Worst> worst;
@@ -95,6 +98,8 @@ TEST_CASE("source and boundary models match the independent mpmath reference",
       ++end;
     }
     INFO(first.label << " " << to_string(first.medium) << " R0 = " << first.radius_mm);
+    long double case_peak = 0;
+    for (std::size_t i = begin; i < end; ++i) case_peak = std::max(case_peak, rows[i].value);
     ProfileOptions options;
     options.model = first.model;
     Profile p;
@@ -125,7 +130,7 @@ TEST_CASE("source and boundary models match the independent mpmath reference",
                                    (kModelReferenceErrorSafety * r.est_rel_err +
                                     kModelReferenceRoundingRelative);
         CHECK(static_cast<double>(error) <= allowed);
-        if (r.distance_mm >= kModelReferenceMinDistanceMm) {
+        if (r.distance_mm >= kModelReferenceMinDistanceMm && r.value >= relative_from * case_peak) {
           CHECK(relative <= kModelReferenceRelative);
           if (relative >= w.relative) {
             w.relative = relative;
@@ -154,4 +159,23 @@ TEST_CASE("source and boundary models match the independent mpmath reference",
     CHECK(w.relative <= kModelReferenceRelative);
     CHECK(w.error_over_allowed <= 1.0);
   }
+}
+
+}  // namespace
+
+TEST_CASE("source and boundary models match the independent mpmath reference",
+          "[core][sphere][reference][model]") {
+  check_models_against("model_reference.csv", DiffusionCoefficient::classical, 100, 0);
+}
+
+// Issue #21: the same four models with Grosjean's diffusion coefficient, against the same
+// script run with --diffusion grosjean (paper medium, and σa = 0.5 where D differs by 25 %).
+// The absorbing medium's far side lies at 1e-13 of the peak, where the profiles' contract
+// is absolute (a fraction of the peak: the robin beam's series stop at 1e-10 of it): the
+// relative contract applies down to 1e-8 of the case's largest value, the honesty check
+// everywhere.
+TEST_CASE("the models with Grosjean's diffusion coefficient match the independent mpmath "
+          "reference",
+          "[core][sphere][reference][model][grosjean]") {
+  check_models_against("model_reference_grosjean.csv", DiffusionCoefficient::grosjean, 80, 1e-8);
 }
