@@ -87,13 +87,27 @@ std::string option_text(py::handle v, const std::string& where) {
 std::vector<std::string> command_line(const Command& c, const py::kwargs& kwargs) {
   std::vector<std::string> args;
   const std::vector<std::string>& options = c.options();
+  const std::vector<std::string> flags = table_flags(options);
   for (const auto& [name, value] : kwargs) {
     const std::string kw = name.cast<std::string>();
+    // A flag of the command line (single_scattering=True) is a bool keyword.
+    const auto flag = std::find_if(flags.begin(), flags.end(), [&](const std::string& f) {
+      return f != "help" && keyword(f) == kw;
+    });
+    if (flag != flags.end()) {
+      if (value.is_none()) continue;
+      if (!py::isinstance<py::bool_>(value))
+        type_error(std::string(c.name) + "(): " + kw + " takes True or False");
+      if (value.cast<bool>()) args.push_back("--" + *flag);
+      continue;
+    }
     const auto it = std::find_if(options.begin(), options.end(),
                                  [&](const std::string& o) { return keyword(o) == kw; });
     if (it == options.end()) {
       std::string known;
       for (const std::string& o : options) known += (known.empty() ? "" : ", ") + keyword(o);
+      for (const std::string& f : flags)
+        if (f != "help") known += ", " + keyword(f);
       type_error(std::string(c.name) + "() got an unexpected keyword argument '" + kw +
                  "' (keywords: " + known + ")");
     }
@@ -153,7 +167,7 @@ CommandTable run_interruptible(const Command& c, const std::vector<std::string>&
   std::ostringstream log;
   std::thread worker([&] {
     try {
-      const Arguments a(args, c.options(), {});
+      const Arguments a(args, c.options(), table_flags(c.options()));
       TableContext context;
       context.log = &log;
       context.cancel = &cancel;
@@ -286,6 +300,8 @@ const Command kMc{"mc", mc_table, mc_options};
 std::string doc(const Command& c, const char* help, const char* example) {
   std::string keywords;
   for (const std::string& o : c.options()) keywords += (keywords.empty() ? "" : ", ") + keyword(o);
+  for (const std::string& f : table_flags(c.options()))
+    if (f != "help") keywords += ", " + keyword(f) + " (True/False)";
   return "`sss-explorer " + std::string(c.name) + "` as a function. Keywords are the command line's options "
          "with '-' as '_': " + keywords + ". Numbers are passed in their shortest exact form, "
          "lists and arrays comma-joined, None leaves an option out.\n\n"

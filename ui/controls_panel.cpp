@@ -107,6 +107,12 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
   }
   if (slider("eta", &p.eta, 1.0, 2.0, "%.3f", 0)) p.material = -1;
   r.dragging |= ImGui::IsItemActive();
+  slider("g (anisotropy)", &p.g, 0.0, 0.99, "%.3f", 0);
+  r.dragging |= ImGui::IsItemActive();
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Henyey-Greenstein g of every channel. The sliders set sigma_s';\n"
+                      "the diffusion models see only it, single scattering and the\n"
+                      "Monte Carlo use sigma_s = sigma_s'/(1 - g) and the phase function");
   ImGui::BeginDisabled(p.half_space);
   slider("Radius (mm)", &p.radius_mm, 0.5, 10000.0, "%.4g", log);
   r.dragging |= ImGui::IsItemActive();
@@ -127,6 +133,16 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("extrapolated: fluence 0 on R0 + zb (the paper)\n"
                       "robin: partial-current condition on R0");
+  int diffusion = static_cast<int>(p.model.diffusion);
+  if (ImGui::Combo("Diffusion (exact)", &diffusion, "classical\0grosjean\0"))
+    p.model.diffusion = static_cast<DiffusionCoefficient>(diffusion);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("classical: D = 1/(3 sigma_t') (the paper)\n"
+                      "grosjean: D = (2 sigma_a + sigma_s')/(3 sigma_t'^2), as photon beam diffusion");
+  ImGui::Checkbox("Single scattering (exact)", &p.model.single_scattering);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Add the once-scattered light in the sphere's exact geometry\n"
+                      "(pencil beam; not yet under the distant light)");
   draw_renderer_models(p);
 
   ImGui::Separator();

@@ -7,7 +7,7 @@ namespace sss::ui {
 bool ExplorerParams::operator==(const ExplorerParams& o) const {
   return material == o.material && rgb == o.rgb && linked == o.linked &&
          sigma_s_per_mm == o.sigma_s_per_mm && sigma_a_per_mm == o.sigma_a_per_mm &&
-         eta == o.eta && radius_mm == o.radius_mm && half_space == o.half_space &&
+         eta == o.eta && g == o.g && radius_mm == o.radius_mm && half_space == o.half_space &&
          backend == o.backend && precision == o.precision && device == o.device &&
          log10_tolerance == o.log10_tolerance && model == o.model &&
          renderer_overlays == o.renderer_overlays && right_half == o.right_half &&

@@ -19,6 +19,7 @@ struct ExplorerParams {
   std::array<double, 3> sigma_s_per_mm = {0.74, 0.88, 1.01};
   std::array<double, 3> sigma_a_per_mm = {0.032, 0.17, 0.48};
   double eta = 1.3;
+  double g = 0.0;                     // Henyey–Greenstein anisotropy, every channel
   double radius_mm = 10.0;            // 0.5 mm .. 10 m
   bool half_space = false;            // radius ∞
   // -1 auto: the window resolves it once at start-up to OpenCL on a GPU the OpenCL probe

@@ -46,7 +46,9 @@ std::string describe_medium(const PreintegratedLut& lut, const LutFileInfo& info
   return (info.material.empty() ? std::string("custom") : info.material) +
          ": sigma_s=" + channel_list(lut.channels, &Medium::sigma_s_per_mm) +
          " mm^-1, sigma_a=" + channel_list(lut.channels, &Medium::sigma_a_per_mm) +
-         " mm^-1, eta=" + number(lut.channels.empty() ? 1.3 : lut.channels[0].eta);
+         " mm^-1, eta=" + number(lut.channels.empty() ? 1.3 : lut.channels[0].eta) +
+         (!lut.channels.empty() && lut.channels[0].g != 0 ? ", g=" + number(lut.channels[0].g)
+                                                          : std::string());
 }
 
 bool fail(std::string* error, const std::string& message) {
@@ -209,6 +211,9 @@ bool write_lut_json(const std::string& path, const std::string& table_path, LutF
     << ", \"sigma_s_per_mm\": " << list(&Medium::sigma_s_per_mm)
     << ", \"sigma_a_per_mm\": " << list(&Medium::sigma_a_per_mm) << "},\n"
     << "  \"eta\": " << number(lut.channels.empty() ? 1.3 : lut.channels[0].eta) << ",\n"
+    << (!lut.channels.empty() && lut.channels[0].g != 0
+            ? "  \"g\": " + number(lut.channels[0].g) + ",\n"
+            : std::string())
     << "  \"channels\": [\"r\", \"g\", \"b\"],\n"
     << "  \"layout\": \"row-major, row 0 first (the top row of an image), n_dot_l increasing "
        "along a row, channels interleaved\",\n"

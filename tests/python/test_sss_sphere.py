@@ -35,6 +35,9 @@ def argv(**kwargs):
     """The command line for keyword arguments, as the module builds it."""
     out = []
     for name, value in kwargs.items():
+        if isinstance(value, bool):  # a flag of the command line
+            out += ["--" + name.replace("_", "-")] if value else []
+            continue
         if isinstance(value, (list, tuple, np.ndarray)):
             value = ",".join(text(v) for v in value)
         out += ["--" + name.replace("_", "-"), text(value)]
@@ -110,6 +113,24 @@ def test_profile_beam_robin_from_a_numpy_array():
     for distances in ([0.5, 1, 2, 3.25], (0.5, 1, 2, 3.25), "0.5,1,2,3.25"):
         again = sss_sphere.profile(**dict(kw, distances=distances))
         assert np.array_equal(again["exact"], res["exact"])
+
+
+def test_issue21_options_g_single_scattering_and_diffusion():
+    kw = dict(sigma_s=1.0, sigma_a=0.01, radius=10, distances=[0.5, 2, 6], g=0.8,
+              source="beam", boundary="robin", single_scattering=True, diffusion="grosjean")
+    res = sss_sphere.profile(**kw)
+    meta, columns = run_cli("profile", **kw)
+    assert_same_columns(res, columns)
+    assert res["meta"]["model"]["text"].startswith("model: beam/robin/grosjean+ss")
+    # False leaves the flag out; anything but a bool is refused.
+    plain = sss_sphere.profile(**dict(kw, single_scattering=False))
+    # At g = 0.8 (sigma_t = 5 mm^-1) the term is e^-10 of the profile by 2 mm: only the
+    # first row changes visibly; none goes down.
+    assert plain["exact"][0] < res["exact"][0]
+    assert np.all(plain["exact"] <= res["exact"])
+    with pytest.raises(TypeError, match="single_scattering takes True or False"):
+        sss_sphere.profile(**dict(kw, single_scattering=1))
+    assert "single_scattering" in sss_sphere.profile.__doc__
 
 
 def test_profile_half_space_and_none_leaves_an_option_out():

@@ -1,5 +1,6 @@
 // (d) bad input refused with the right message; (e) the profile command end to end.
 #include <catch2/catch.hpp>
+#include <cfloat>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -12,6 +13,8 @@
 #include "reference_table.h"
 #include "lighting/distant_light.h"
 #include "sphere_profile.h"
+#include "sphere/single_scattering.h"
+#include "parameter_error.h"
 #include "tolerances.h"
 
 using namespace sss;
@@ -387,4 +390,135 @@ TEST_CASE("profile --source beam: no s = 0 row on the uniform grid, and s = 0 li
   require_refusal(with(kGood, {"--samples", "3", "--max-distance", "31.415926535897931",
                                "--source", "beam"}),
                   "max-distance = 31.41592653589793 mm is outside the valid range");
+}
+
+// ---- issue #21: the anisotropy g, single scattering, Grosjean's diffusion coefficient ----
+
+namespace {
+
+std::vector<double> column(const Csv& csv, std::size_t index) {
+  std::vector<double> v;
+  for (const auto& row : csv.rows) v.push_back(std::stod(row.at(index)));
+  return v;
+}
+
+std::string drop_mc_timing(std::string s) {
+  const auto at = s.find("\n# cpu: ");
+  return at == std::string::npos ? s : s.erase(at + 1, s.find('\n', at + 1) - at);
+}
+
+}  // namespace
+
+TEST_CASE("the anisotropy option g: 0 changes nothing, the diffusion columns ignore it, and it is validated",
+          "[cli][profile][anisotropy]") {
+  for (const auto& [command, base] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"profile", with(kGood, {"--samples", "5", "--max-distance", "4"})},
+           {"lit", kLit},
+           {"mc", kMc}}) {
+    INFO(command);
+    const std::string echo = command == "mc" ? "# sss-explorer mc " : "# command: ";
+    const Run plain = run_command(command, base);
+    const Run zero = run_command(command, with(base, {"--g", "0"}));
+    REQUIRE(plain.status == 0);
+    REQUIRE(zero.status == 0);
+    CHECK(drop_mc_timing(after_command_line(plain.out, echo)) ==
+          drop_mc_timing(after_command_line(zero.out, echo)));
+    const Run bad = run_command(command, with(base, {"--g", "1"}));
+    CHECK(bad.status == 2);
+    CHECK(bad.out.empty());
+    CHECK_THAT(bad.err, Catch::Contains("g = 1 is outside the valid range [0, 0.99] (--g)"));
+  }
+  // A diffusion model sees only sigma_s': the same exact and dipole columns at g = 0.9, and
+  // the medium line records g.
+  const std::vector<std::string> grid = with(kGood, {"--distances", "0.5,2,6"});
+  const Run iso = run_profile(grid), forward = run_profile(with(grid, {"--g", "0.9"}));
+  REQUIRE(forward.status == 0);
+  CHECK_THAT(forward.out, Catch::Contains("eta=1.3, g=0.9; radius=10 mm"));
+  CHECK(column(parse(forward.out), 1) == column(parse(iso.out), 1));
+  CHECK(column(parse(forward.out), 2) == column(parse(iso.out), 2));
+}
+
+TEST_CASE("mc --sigma-s is sigma_s' with --g too: the walk scatters with sigma_s'/(1 - g)",
+          "[cli][mc][anisotropy]") {
+  const Run forward = run_command("mc", with(kMc, {"--g", "0.8"}));
+  INFO(forward.err);
+  REQUIRE(forward.status == 0);
+  CHECK_THAT(forward.out, Catch::Contains("(g=0.8, sigma_s'=1), sigma_a=0.01 mm^-1"));
+  // sigma_s = 1/(1 − 0.8), printed in its shortest exact form.
+  CHECK_THAT(forward.out, Catch::Contains("# sigma_s=" + format_number(1 / (1 - 0.8)) + " mm^-1"));
+  // The diffusion columns are those of sigma_s' = 1, as at g = 0.
+  const Csv g08 = parse(forward.out), g0 = parse(run_command("mc", kMc).out);
+  CHECK(column(g08, 3) == column(g0, 3));  // exact
+  CHECK(column(g08, 4) == column(g0, 4));  // dipole
+  // ...and the photons see the anisotropy: within 0.2 mm of the entry, where once-scattered
+  // light dominates, the isotropic medium sends back about twice as much (0.43 against
+  // 0.21 mm^-2; the standard errors are 2 %).
+  const std::vector<std::string> near = {"--sigma-s", "1",       "--sigma-a", "0.01",   "--radius", "10",
+                                         "--photons", "20000",   "--samples", "3", "--max-distance", "0.6"};
+  const Csv n0 = parse(run_command("mc", near).out), n8 = parse(run_command("mc", with(near, {"--g", "0.8"})).out);
+  const double a = column(n0, 1)[0], b = column(n8, 1)[0];
+  const double se = std::hypot(column(n0, 2)[0], column(n8, 2)[0]);
+  CHECK(a - b > 10 * se);
+}
+
+TEST_CASE("the single-scattering option adds the term to exact, and is refused where it "
+          "diverges and where it is not computed yet",
+          "[cli][profile][single-scattering]") {
+  const std::vector<std::string> grid =
+      with(kGood, {"--distances", "0.5,2,6", "--source", "beam", "--boundary", "robin", "--g", "0.5"});
+  const Run without = run_profile(grid), with_ss = run_profile(with(grid, {"--single-scattering"}));
+  INFO(with_ss.err);
+  REQUIRE(with_ss.status == 0);
+  CHECK_THAT(model_line(with_ss.out), Catch::StartsWith("# model: beam/robin+ss ("));
+  const std::vector<double> base = column(parse(without.out), 1), sum = column(parse(with_ss.out), 1);
+  const Medium m{1, 0.01, 1.3, 0.5};
+  const double albedo = 1 / 1.01;
+  const std::vector<double> s = {0.5, 2, 6};
+  REQUIRE(sum.size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double term = pencil_single_scattering(m, 10, s[i], kSingleScatteringTolerance).value / albedo;
+    // One addition and the CSV's shortest round-trip form: a few ulps of the sum.
+    CHECK(std::fabs(sum[i] - base[i] - term) <= 8 * DBL_EPSILON * sum[i]);
+    CHECK(term > 0);
+  }
+  // With the point source too; s = 0 diverges and is refused, and so is the grid's.
+  require_refusal(with(kGood, {"--distances", "0,1", "--single-scattering"}), "distance = 0 mm");
+  const Csv point_grid = parse(
+      run_profile(with(kGood, {"--samples", "5", "--max-distance", "4", "--single-scattering"})).out);
+  CHECK(point_grid.rows.size() == 4);
+  // Under the distant light it is not computed yet: refused, naming the option.
+  for (const auto& [command, args] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"lit", with(kLit, {"--single-scattering"})},
+           {"mc", {"--sigma-s", "1", "--sigma-a", "0.01", "--radius", "10", "--photons", "100",
+                   "--light", "directional", "--samples", "3", "--single-scattering"}}}) {
+    const Run r = run_command(command, args);
+    INFO(command << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK(r.out.empty());
+    CHECK_THAT(r.err, Catch::Contains("--single-scattering: not computed under the distant light"));
+  }
+  // A flag takes no value.
+  require_refusal(with(kGood, {"--distances", "1", "--single-scattering=yes"}), "takes no value");
+}
+
+TEST_CASE("the diffusion option grosjean names itself and reaches the exact column only",
+          "[cli][profile][grosjean]") {
+  const std::vector<std::string> grid = with(kGood, {"--distances", "0.5,2,6", "--sigma-a", "0.5"});
+  std::vector<std::string> args = grid;
+  args[3] = "0.5";  // the base's --sigma-a
+  args.erase(args.end() - 2, args.end());
+  const Run classical = run_profile(args), grosjean = run_profile(with(args, {"--diffusion", "grosjean"}));
+  INFO(grosjean.err);
+  REQUIRE(grosjean.status == 0);
+  CHECK_THAT(model_line(grosjean.out), Catch::StartsWith("# model: point/extrapolated/grosjean ("));
+  // D = (2 σa + σs')/(3 σt'²) = 2/6.75 in the derived line.
+  CHECK_THAT(grosjean.out, Catch::Contains("D=" + format_number((2 * 0.5 + 1) / (3 * 1.5 * 1.5)) + " mm"));
+  const Csv a = parse(classical.out), b = parse(grosjean.out);
+  CHECK(column(a, 2) == column(b, 2));  // the dipole keeps the classical D
+  ProfileOptions o;
+  o.model.diffusion = DiffusionCoefficient::grosjean;
+  const Profile p = sphere_profile({1, 0.5, 1.3}, 10, {0.5, 2, 6}, o);
+  CHECK(column(b, 1) == p.exact);
+  for (std::size_t i = 0; i < 3; ++i) CHECK(column(b, 1)[i] != column(a, 1)[i]);
+  require_refusal(with(args, {"--diffusion", "fick"}), "--diffusion: 'fick' is not one of classical, grosjean");
 }

@@ -181,6 +181,7 @@ void ExplorerApp::update_monte_carlo() {
       o.sigma_s_per_mm = p.sigma_s_per_mm[c];
       o.sigma_a_per_mm = p.sigma_a_per_mm[c];
       o.eta = p.eta;
+      o.g = p.g;  // the walk scatters with σs = σs'/(1 − g)
       o.radius_mm = radius;
       if (lit) {  // rings of 4° every 5°, as in the figure `terminator`
         o.light = McLight::directional;

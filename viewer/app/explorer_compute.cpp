@@ -43,6 +43,9 @@ std::vector<LitProfile> compute_lit(const std::vector<Medium>& media, double rad
   LitOptions options;
   options.cancel = cancel;
   options.model = model;
+  // Single scattering is a term of the pencil profile only so far (issue #21): the lit
+  // table is the model without it, and the status line says so.
+  options.model.single_scattering = false;
   if (preview) {
     options.tolerance = 1e-5;
     options.refine_dipole_shadow = false;
@@ -139,7 +142,7 @@ double since_ms(std::chrono::steady_clock::time_point t) {
 std::vector<Medium> media_of(const ui::ExplorerParams& p) {
   std::vector<Medium> m;
   const int n = p.rgb ? 3 : 1;
-  for (int c = 0; c < n; ++c) m.push_back({p.sigma_s_per_mm[c], p.sigma_a_per_mm[c], p.eta});
+  for (int c = 0; c < n; ++c) m.push_back({p.sigma_s_per_mm[c], p.sigma_a_per_mm[c], p.eta, p.g});
   return m;
 }
 
@@ -155,7 +158,7 @@ std::vector<double> plot_distances(const std::vector<Medium>& media, double radi
     const double transport = q.sigma_tr_per_mm > 0 ? 6.0 / q.sigma_tr_per_mm : 200.0;
     reach = std::max(reach, std::max(transport, 12 * (q.z0_mm + 2 * q.zb_mm)));
   }
-  const bool beam = model.source == SourceModel::beam;
+  const bool beam = diverges_at_ends(model);  // the beam, or single scattering
   const double end = std::min({reach, 200.0, max_distance_mm(radius) * (beam ? 1 - 1e-3 : 1)});
   std::vector<double> s(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -293,6 +296,8 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
         std::snprintf(text, sizeof text, "; distant light: %zu angles, %.1f ms, %zu terms",
                       r.lit_table.samples(), lit_ms, r.lit_table.terms);
         r.summary += text;
+        if (p.model.single_scattering)
+          r.summary += " (without single scattering: pencil beam only so far)";
       }
       if (!r.renderer.empty()) {
         std::string names;

@@ -41,9 +41,13 @@ std::string figure_command(const ui::ExplorerParams& p, const std::string& prefi
   if (p.backend == 1)
     c += " --backend opencl --precision " + std::string(p.precision ? "float" : "double") +
          " --device " + std::to_string(p.device);
-  if (p.model != SphereModel{})
+  if (p.g != 0) c += " --g " + format_number(p.g);
+  if (p.model.source != SourceModel::point || p.model.boundary != BoundaryModel::extrapolated)
     c += std::string(" --source ") + source_name(p.model.source) + " --boundary " +
          boundary_name(p.model.boundary);
+  if (p.model.diffusion != DiffusionCoefficient::classical)
+    c += std::string(" --diffusion ") + diffusion_name(p.model.diffusion);
+  if (p.model.single_scattering) c += " --single-scattering";
   if (p.log_distance) c += " --log-distance";
   if (p.show_planar) c += " --planar";
   c += " --width " + std::to_string(window_width) + " --height " + std::to_string(window_height);
@@ -106,7 +110,8 @@ std::vector<std::string> write_figure(const ui::ExplorerParams& p, const Compute
     << "  \"material\": \"" << (p.material >= 0 ? jensen_materials()[p.material].name : "custom")
     << "\",\n  \"sigma_s_per_mm\": " << array(p.sigma_s_per_mm, p.rgb)
     << ",\n  \"sigma_a_per_mm\": " << array(p.sigma_a_per_mm, p.rgb)
-    << ",\n  \"eta\": " << format_number(p.eta) << ",\n  \"model\": \"" << model_label(p.model)
+    << ",\n  \"eta\": " << format_number(p.eta) << (p.g != 0 ? ",\n  \"g\": " + format_number(p.g) : std::string())
+    << ",\n  \"model\": \"" << model_label(p.model)
     << "\",\n  \"radius_mm\": "
     << (p.half_space ? std::string("\"inf\"") : format_number(p.radius_mm))
     << ",\n  \"tolerance\": " << format_number(std::pow(10.0, p.log10_tolerance))

@@ -43,6 +43,7 @@ ResolvedMedium resolve_medium(const Arguments& a) {
   if (const auto v = a.number("sigma-s")) r.medium.sigma_s_per_mm = *v, have_s = true;
   if (const auto v = a.number("sigma-a")) r.medium.sigma_a_per_mm = *v, have_a = true;
   if (const auto v = a.number("eta")) r.medium.eta = *v;
+  if (const auto v = a.number("g")) r.medium.g = *v;
   if (!have_s) throw UsageError("missing --sigma-s (or --material)");
   if (!have_a) throw UsageError("missing --sigma-a (or --material)");
   const auto radius = a.number("radius");
@@ -83,6 +84,13 @@ SphereModel resolve_model(const Arguments& a) {
     const auto b = boundary_from_name(*name);
     if (!b) throw UsageError("--boundary: '" + *name + "' is not one of extrapolated, robin");
     m.boundary = *b;
+  }
+  m.single_scattering = a.has("single-scattering");
+  if (const auto name = a.text("diffusion")) {
+    if (*name == "grosjean")
+      m.diffusion = DiffusionCoefficient::grosjean;
+    else if (*name != "classical")
+      throw UsageError("--diffusion: '" + *name + "' is not one of classical, grosjean");
   }
   return m;
 }

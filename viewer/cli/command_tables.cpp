@@ -165,12 +165,19 @@ std::unique_ptr<SeriesSummer> choose_summer(const std::string& command,
                        context.log ? *context.log : discarded);
 }
 
+std::vector<std::string> table_flags(const std::vector<std::string>& options) {
+  std::vector<std::string> flags = {"help"};
+  if (std::find(options.begin(), options.end(), "source") != options.end())
+    flags.push_back("single-scattering");
+  return flags;
+}
+
 int run_table_command(const std::string& command, const char* help,
                       const std::vector<std::string>& options, TableFunction table,
                       const std::vector<std::string>& args, TableContext context,
                       std::ostream& out, std::ostream& err) {
   return guarded(command, err, [&] {
-    const Arguments a(args, options, {"help"});
+    const Arguments a(args, options, table_flags(options));
     if (a.has("help")) {
       out << help;
       return 0;

@@ -95,6 +95,10 @@ using TableFunction = CommandTable (*)(const std::vector<std::string>& args,
 
 // A table command's command line: --help prints `help`, else the table's CSV goes to `out`
 // and the log to `err`; errors as guarded() reports them.
+// The flags (options without a value) of a table command with these value options:
+// "help", and "single-scattering" where the command takes a sphere model (--source).
+std::vector<std::string> table_flags(const std::vector<std::string>& options);
+
 int run_table_command(const std::string& command, const char* help,
                       const std::vector<std::string>& options, TableFunction table,
                       const std::vector<std::string>& args, TableContext context,

@@ -16,10 +16,11 @@ const char* const kLitHelp = R"(NAME
     sss-explorer lit - a sphere under a distant light: exitance against the angle from it
 
 SYNOPSIS
-    sss-explorer lit --sigma-s S --sigma-a A --radius R [--eta E]
+    sss-explorer lit --sigma-s S --sigma-a A --radius R [--eta E] [--g G]
                      (--angles a1,a2,... | --samples N)
                      [--material NAME --channel r|g|b] [--tolerance T]
                      [--source point|beam] [--boundary extrapolated|robin]
+                     [--diffusion classical|grosjean]
                      [--models pbd,burley,directional-dipole|all]
                      [--pbd-depth converged|pbrt]
                      [--backend cpu|opencl] [--precision double|float] [--device N]
@@ -49,7 +50,7 @@ DESCRIPTION
     shadow), it is integrated in angle space by Gauss-Kronrod instead.
 
 OPTIONS
-    --sigma-s, --sigma-a, --eta, --radius, --material, --channel
+    --sigma-s, --sigma-a, --eta, --g, --radius, --material, --channel
                        as for `sss-explorer profile` (radius 'inf': the flat surface,
                        where every column is `local`, but for another --source or
                        --boundary exact is that model's flat surface)
@@ -62,6 +63,9 @@ OPTIONS
                        `profile`
     --boundary B       the exact column's boundary, extrapolated (default) or robin, as
                        for `profile`
+    --diffusion D      the exact column's diffusion coefficient, classical (default) or
+                       grosjean, as for `profile`. (--single-scattering, a term of
+                       `profile`, is not computed under the distant light yet: refused)
     --models LIST      renderer models to add as columns, as for `profile`: each planar
                        model's exitance per unit power entering, integrated over the lit
                        entry points, R0^2 Int E(x_i, w_i; x_o) Ft(mu_i) max(mu_i, 0)
@@ -183,13 +187,16 @@ const std::vector<std::string>& lit_options() {
   static const std::vector<std::string> options = {
       "sigma-s", "sigma-a", "eta",       "radius", "angles",   "samples",
       "material", "channel", "backend", "precision", "device", "tolerance",
-      "source",   "boundary", "models",    "pbd-depth"};
+      "source",   "boundary", "models",    "pbd-depth", "g",      "diffusion"};
   return options;
 }
 
 CommandTable lit_table(const std::vector<std::string>& args, const Arguments& a,
                        const TableContext& context) {
   ResolvedLit r = resolve(a);
+  if (r.options.model.single_scattering)
+    throw UsageError("--single-scattering: not computed under the distant light yet (issue "
+                     "#21); it is a term of the pencil beam's profile (profile, mc --light pencil)");
   r.options.cancel = context.cancel;
   const auto summer = choose_summer("lit", r.backend, context);
   const LitProfile p =

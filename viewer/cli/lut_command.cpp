@@ -20,7 +20,7 @@ const char* const kLutHelp = R"(NAME
     sss-explorer lut - Penner's pre-integrated skin table: B/E0 against N.L and curvature
 
 SYNOPSIS
-    sss-explorer lut (--material NAME | --sigma-s S[,S,S] --sigma-a A[,A,A]) [--eta E]
+    sss-explorer lut (--material NAME | --sigma-s S[,S,S] --sigma-a A[,A,A]) [--eta E] [--g G]
                      --model exact|dipole|penner --out FILE.exr|FILE.png|FILE.csv
                      [--width W --height H] [--min-radius R --max-radius R]
                      [--tolerance T] [--backend cpu|opencl] [--precision double|float]
@@ -67,6 +67,9 @@ OPTIONS
     --sigma-s LIST     reduced scattering, mm^-1, one value (grey) or r,g,b, in [0.01, 100]
     --sigma-a LIST     absorption, mm^-1, one value or r,g,b, in [0, 10]
     --eta E            relative refractive index, in [1, 2] (default: the material's, 1.3)
+    --g G              Henyey-Greenstein anisotropy, in [0, 0.99] (default 0); the table's
+                       models are diffusion models and see only sigma_s', so G is
+                       recorded in the metadata and changes no value
     --model M          exact, dipole or penner
     --out FILE         FILE.exr (linear 32-bit float RGB), FILE.png (16-bit RGB, value
                        = code/65535 x png_scale, png_scale the table's maximum, given in
@@ -95,7 +98,8 @@ namespace {
 
 const std::vector<std::string> kValueOptions = {
     "material",   "sigma-s",    "sigma-a",   "eta",     "model",     "out",    "width",
-    "height",     "min-radius", "max-radius", "tolerance", "backend", "precision", "device"};
+    "height",     "min-radius", "max-radius", "tolerance", "backend", "precision", "device",
+    "g"};
 
 // --material NAME (its three channels and η), or --sigma-s/--sigma-a lists of one value
 // or three; --eta overrides either.
@@ -130,6 +134,10 @@ LutMedium resolve_lut_medium(const Arguments& a) {
   }
   if (const auto eta = a.number("eta"))
     for (Medium& m : r.rgb) m.eta = *eta;
+  // The table's models are diffusion models: they see only σs' (g is validated and kept
+  // for the record, issue #21).
+  if (const auto g = a.number("g"))
+    for (Medium& m : r.rgb) m.g = *g;
   return r;
 }
 

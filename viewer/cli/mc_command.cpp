@@ -28,6 +28,7 @@ SYNOPSIS
                     (--distances d1,d2,... | --samples N --max-distance D)
                     [--seed K] [--batches B] [--backend cpu|opencl] [--device N]
                     [--source point|beam] [--boundary extrapolated|robin]
+                    [--single-scattering] [--diffusion classical|grosjean]
                     [--models pbd,burley,directional-dipole|all]
     sss-explorer mc ... --light directional (--angles a1,a2,... | --samples N)
                     [--ring-width W]
@@ -39,8 +40,10 @@ DESCRIPTION
     finite), hit the sphere above them, and are reflected specularly (Fresnel,
     unpolarised, sampled) or refracted in (Snell). Inside, the first interaction is at
     an exponentially distributed depth.
-    Scattering is isotropic with coefficient S (sigma_s', mm^-1), or Henyey-Greenstein
-    with --g G, S then being sigma_s (sigma_s' = S (1 - G)). Absorption by weight,
+    --sigma-s S is the reduced scattering coefficient sigma_s' (mm^-1), as in every
+    command; with --g G (Henyey-Greenstein, in [0, 0.99], default 0 isotropic) the walk
+    scatters with sigma_s = S/(1 - G). (Before issue #21, S meant sigma_s when --g was
+    given.) The '# parameters' line gives sigma_s, g and sigma_s'. Absorption by weight,
     Fresnel reflection and total internal reflection at the boundary for eta = E
     (default 1.3), Russian roulette below weight 1e-4 (survival 0.1, unbiased).
     Philox4x32-10 random numbers keyed by --seed (default 1): a run is reproducible on
@@ -55,8 +58,9 @@ DESCRIPTION
     W = --ring-width, default 2 degrees. Rings overlap when W exceeds their spacing:
     an exit then counts in each.
 
-    --source point|beam and --boundary extrapolated|robin choose the exact sphere
-    solution in the `model` column, as for `profile`. The default, point/extrapolated,
+    --source point|beam, --boundary extrapolated|robin, --single-scattering and
+    --diffusion classical|grosjean choose
+    the exact sphere solution in the `model` column, as for `profile`. The default, point/extrapolated,
     is the paper's: then `model` equals `exact`. --models adds the renderer models'
     columns (see `sss-explorer profile --help`), as the Monte Carlo measures them like
     `exact`: pencil, T0 alpha' times the column; directional, the `lit` command's B/E0.
@@ -134,7 +138,7 @@ const std::vector<std::string>& mc_options() {
   static const std::vector<std::string> options = {
       "sigma-s", "sigma-a", "radius",     "eta",  "g",       "photons", "light",
       "distances", "samples", "max-distance", "angles", "ring-width", "seed", "batches",
-      "backend", "device",  "source",     "boundary", "models"};
+      "backend", "device",  "source",     "boundary", "models",  "diffusion"};
   return options;
 }
 
@@ -162,6 +166,9 @@ CommandTable mc_table(const std::vector<std::string>& args, const Arguments& a,
   if (light != "pencil" && light != "directional")
     throw UsageError("--light: '" + light + "' is not one of pencil, directional");
   const bool directional = light == "directional";
+  if (directional && model.single_scattering)
+    throw UsageError("--single-scattering: not computed under the distant light yet (issue "
+                     "#21); it is a term of the pencil beam's profile (--light pencil)");
   if (directional) {
     o.light = McLight::directional;
     o.ring_angles_deg = ring_angles(a);
@@ -209,8 +216,8 @@ CommandTable mc_table(const std::vector<std::string>& args, const Arguments& a,
   t.fell_back = backend == "opencl" && !device;
   t.add("command", "sss-explorer mc " + quote_command_line(args));
   std::ostringstream line;
-  line << "sigma_s=" << format_number(o.sigma_s_per_mm) << " mm^-1 (g=" << format_number(o.g)
-       << ", sigma_s'=" << format_number(o.sigma_s_per_mm * (1 - o.g)) << "), sigma_a="
+  line << "sigma_s=" << format_number(o.sigma_s_per_mm / (1 - o.g)) << " mm^-1 (g=" << format_number(o.g)
+       << ", sigma_s'=" << format_number(o.sigma_s_per_mm) << "), sigma_a="
        << format_number(o.sigma_a_per_mm) << " mm^-1, eta=" << format_number(o.eta)
        << ", radius=" << (std::isinf(o.radius_mm) ? std::string("inf") : format_number(o.radius_mm) + " mm")
        << ", photons=" << o.photons << ", seed=" << o.seed << ", batches=" << o.batches;

@@ -20,10 +20,11 @@ const char* const kProfileHelp = R"(NAME
     sss-explorer profile - reflectance against geodesic distance, exact and dipole
 
 SYNOPSIS
-    sss-explorer profile --sigma-s S --sigma-a A --radius R [--eta E]
+    sss-explorer profile --sigma-s S --sigma-a A --radius R [--eta E] [--g G]
                          (--distances d1,d2,... | --samples N --max-distance D)
                          [--material NAME --channel r|g|b] [--tolerance T]
                          [--source point|beam] [--boundary extrapolated|robin]
+                         [--single-scattering] [--diffusion classical|grosjean]
                          [--models pbd,burley,directional-dipole|all]
                          [--backend cpu|opencl] [--precision double|float]
                          [--device N]
@@ -33,6 +34,9 @@ OPTIONS
     --sigma-a A        absorption coefficient sigma_a, mm^-1, in [0, 10] (0 allowed)
     --eta E            relative refractive index n_inside/n_outside, in [1, 2];
                        default 1.3
+    --g G              Henyey-Greenstein anisotropy of the phase function, in [0, 0.99];
+                       default 0. The diffusion models see only sigma_s' and are unchanged
+                       by it; --single-scattering uses sigma_s = S/(1 - G) and the phase
     --radius R         sphere radius R0, mm, in [1.01 z0, 1e4] with z0 = 1/(S + A);
                        'inf' for the half-space (then exact = planar dipole for the
                        paper's model, and distances go up to 1e6 mm)
@@ -57,6 +61,19 @@ OPTIONS
                        paper's: fluence 0 on R0 + zb, exitance -D dPhi/dr at R0) or robin
                        (the partial-current condition Phi + 2AD dPhi/dr = 0 on R0,
                        exitance Phi/(2A))
+    --single-scattering
+                       add to `exact` the single-scattering term in the sphere's exact
+                       geometry: the beam along the diameter, its first interaction at
+                       exp(-sigma_t t) (sigma_t = S/(1 - G) + A), the Henyey-Greenstein
+                       phase with G, the straight path to the exit with its attenuation,
+                       the exit's Fresnel transmittance and total internal reflection
+                       (divided by alpha' like the column). It diverges at s = 0 and
+                       s = pi R0, which are refused; with --samples, s = 0 is left out
+    --diffusion D      the exact column's diffusion coefficient: classical (default, the
+                       paper's: D = 1/(3 sigma_t')) or grosjean (D = (2 sigma_a +
+                       sigma_s')/(3 sigma_t'^2), as photon beam diffusion [HCJ13]);
+                       sigma_tr = sqrt(sigma_a/D) and zb = 2AD follow it. The dipole
+                       columns keep the classical D
     --models LIST      renderer models to add as columns, comma-separated: pbd (photon
                        beam diffusion as pbrt-v4: columns pbd, multiple + single
                        scattering, and pbd_multiple), burley (Christensen-Burley
@@ -142,18 +159,22 @@ ResolvedProfile resolve(const Arguments& a) {
     if (*n < 2 || *n > 1000000)
       throw ParameterError("samples", static_cast<double>(*n), "[2, 1000000]", "");
     const double limit = max_distance_mm(r.medium.radius_mm);
-    const bool beam = r.options.model.source == SourceModel::beam;
-    if (beam && !(*d > 0 && *d < limit))  // the beam diverges where it leaves, s = pi R0
+    // The beam and single scattering diverge where the ray leaves, s = pi R0.
+    const bool diverges = diverges_at_ends(r.options.model);
+    if (diverges && !(*d > 0 && *d < limit))
       throw ParameterError("max-distance", *d,
-                           "(0, " + format_number(limit) + " mm) for the beam source", "mm");
+                           "(0, " + format_number(limit) + " mm) for " +
+                               (r.options.model.source == SourceModel::beam ? "the beam source"
+                                                                            : "single scattering"),
+                           "mm");
     if (!(*d > 0 && *d <= limit))
       throw ParameterError("max-distance", *d, "(0, " + format_number(limit) + " mm]", "mm");
     for (long long i = 0; i < *n; ++i)
       r.distances.push_back(i == *n - 1 ? *d : *d * static_cast<double>(i) /
                                                      static_cast<double>(*n - 1));
-    // The beam's profile diverges at s = 0: the grid keeps its other distances, so that
-    // rows line up with the point source's.
-    if (r.options.model.source == SourceModel::beam) r.distances.erase(r.distances.begin());
+    // The beam's profile (and single scattering) diverges at s = 0: the grid keeps its
+    // other distances, so that rows line up with the point source's.
+    if (diverges) r.distances.erase(r.distances.begin());
   }
   return r;
 }
@@ -171,7 +192,8 @@ CommandTable make_table(const std::vector<std::string>& args, const ResolvedProf
   series << "series: summed on " << p.summed_on << "; coefficients in long double on the CPU; terms="
          << p.terms << ", truncation_bound=" << format_number(p.truncation_bound)
          << " mm^-2, tolerance=" << format_number(r.options.tolerance);
-  if (r.options.model == SphereModel{SourceModel::beam, BoundaryModel::robin} &&
+  if (r.options.model.source == SourceModel::beam &&
+      r.options.model.boundary == BoundaryModel::robin &&
       r.options.tolerance < kBeamToleranceFloor)
     series << " (the robin beam's series stop at " << format_number(kBeamToleranceFloor)
            << "; truncation_bound is its estimate at the smallest distance)";
@@ -195,7 +217,7 @@ const std::vector<std::string>& profile_options() {
   static const std::vector<std::string> options = {
       "sigma-s",  "sigma-a", "eta",     "radius",    "distances", "samples", "max-distance",
       "material", "channel", "backend", "precision", "device",    "tolerance",
-      "source",   "boundary", "models"};
+      "source",   "boundary", "models",  "g",          "diffusion"};
   return options;
 }
 

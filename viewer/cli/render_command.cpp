@@ -236,6 +236,7 @@ SYNOPSIS
                         [--log-distance] [--planar] [--backend cpu|opencl]
                         [--precision double|float] [--device N]
                         [--source point|beam] [--boundary extrapolated|robin]
+                        [--g G] [--diffusion classical|grosjean] [--single-scattering]
                         [--width W --height H] --out PREFIX
 
 DESCRIPTION
@@ -243,9 +244,10 @@ DESCRIPTION
     panel), PREFIX.csv (distance, and per channel exact, its error bound and status,
     dipole, planar dipole; every parameter and unit in the header) and PREFIX.json (the
     parameters and the command that regenerates all three). The window's "Export figure"
-    button writes the same three files and records this command. --source and
-    --boundary choose the exact curve's model as for `profile` (the default,
-    point/extrapolated, is the paper's); the window's choice is recorded in the command.
+    button writes the same three files and records this command. --source,
+    --boundary, --diffusion and --single-scattering choose the exact curve's model and
+    --g the anisotropy, as for `profile` (the defaults are the paper's); the window's
+    choices are recorded in the command.
 )";
 
 int run_export(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -253,8 +255,8 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     const Arguments a(args,
                       {"material", "sigma-s", "sigma-a", "eta", "radius", "tolerance",
                        "exposure", "backend", "precision", "device", "out", "width", "height",
-                       "source", "boundary"},
-                      {"help", "log-distance", "planar"});
+                       "source", "boundary", "g", "diffusion"},
+                      {"help", "log-distance", "planar", "single-scattering"});
     if (a.has("help")) {
       out << kExportHelp;
       return 0;
@@ -285,6 +287,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
       if (p.material >= 0 && *eta != p.eta) p.material = -1;  // no longer the preset
       p.eta = *eta;
     }
+    p.g = a.number("g").value_or(0.0);
     const auto radius = a.number("radius");
     if (!radius) throw UsageError("missing --radius");
     p.half_space = std::isinf(*radius);
@@ -312,7 +315,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     const auto prefix = a.text("out");
     if (!prefix || prefix->empty()) throw UsageError("missing --out PREFIX");
     for (int c = 0; c < (p.rgb ? 3 : 1); ++c) {
-      const Medium m{p.sigma_s_per_mm[c], p.sigma_a_per_mm[c], p.eta};
+      const Medium m{p.sigma_s_per_mm[c], p.sigma_a_per_mm[c], p.eta, p.g};
       validate(m);
       validate_radius(m, p.half_space ? INFINITY : p.radius_mm);
     }
