@@ -26,6 +26,7 @@ add_library(sss_core STATIC
   sphere/model_series.cpp
   sphere/planar_models.cpp
   sphere/single_scattering.cpp
+  optics/fresnel.cpp
   renderer/photon_beam_diffusion.cpp
   renderer/normalized_diffusion.cpp
   renderer/directional_dipole.cpp

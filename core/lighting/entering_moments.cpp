@@ -312,22 +312,9 @@ std::shared_ptr<const EnteringMoments> grow(MomentTable& t, double eta, std::siz
 
 }  // namespace
 
-double fresnel_transmittance_in(double eta, double mu) {
-  if (!(mu > 0)) return 0.0;
-  if (eta == 1.0) return 1.0;
-  mu = std::min(mu, 1.0);
-  // cos θt from Snell, sin θt = sin θi/η; 1 − r² = 4ab/(a + b)² for r = (a − b)/(a + b),
-  // so no cancellation near normal incidence or grazing.
-  const double cos_t = std::sqrt(1 - (1 - mu * mu) / (eta * eta));
-  const double s = mu + eta * cos_t, p = eta * mu + cos_t;
-  return 2 * eta * mu * cos_t * (1 / (s * s) + 1 / (p * p));
-}
-
 double entering_power_density(double eta, double mu) {
   return mu > 0 ? mu * fresnel_transmittance_in(eta, mu) : 0.0;
 }
-
-double normal_transmittance(double eta) { return 4 * eta / ((1 + eta) * (1 + eta)); }
 
 std::shared_ptr<const EnteringMoments> entering_moments(double eta, std::size_t terms,
                                                         const std::atomic<bool>* cancel) {

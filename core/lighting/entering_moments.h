@@ -16,17 +16,12 @@
 #include <memory>
 #include <vector>
 
-namespace sss {
+#include "optics/fresnel.h"  // fresnel_transmittance_in, normal_transmittance
 
-// 1 − unpolarised Fresnel reflectance from index 1 into index η at incidence cosine μ in
-// [0, 1] (exact Fresnel equations, not Schlick); 0 at μ = 0.
-double fresnel_transmittance_in(double eta, double mu);
+namespace sss {
 
 // The clamped, Fresnel-weighted cosine h(μ) = μ Ft(η, μ) for μ > 0, else 0.
 double entering_power_density(double eta, double mu);
-
-// Ft(η, 1) = 4η/(1 + η)², the maximum of h.
-double normal_transmittance(double eta);
 
 struct EnteringMoments {
   std::vector<double> value;  // e_m

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <vector>
 
-#include "lighting/entering_moments.h"
 #include "numerics/quadrature.h"
 #include "parameter_error.h"
 
@@ -13,15 +12,6 @@ namespace sss {
 double henyey_greenstein(double g, double mu) {
   const double denom = 1 + g * g - 2 * g * mu;
   return (1 - g * g) / (4 * M_PI * denom * std::sqrt(denom));
-}
-
-double exit_transmittance(double eta, double mu_inside) {
-  if (!(mu_inside > 0)) return 0.0;
-  const double sin2_out = eta * eta * (1 - mu_inside * mu_inside);
-  if (sin2_out >= 1) return 0.0;
-  // Fresnel's transmittance is the same both ways through the interface: evaluate it for
-  // the light that would arrive from outside at the exit's refracted angle.
-  return fresnel_transmittance_in(eta, std::sqrt(1 - sin2_out));
 }
 
 namespace {

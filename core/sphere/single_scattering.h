@@ -9,16 +9,13 @@
 #pragma once
 
 #include "medium.h"
+#include "optics/fresnel.h"  // exit_transmittance
 
 namespace sss {
 
 // p(μ) = (1 − g²)/(4π (1 + g² − 2gμ)^{3/2}), μ the cosine between the directions before
 // and after scattering; normalised over the sphere of directions (sr^-1).
 double henyey_greenstein(double g, double mu);
-
-// 1 − Fresnel reflectance for light inside (relative index eta = n_in/n_out) meeting the
-// boundary at cosine mu_inside > 0 to the outward normal; 0 beyond the critical angle.
-double exit_transmittance(double eta, double mu_inside);
 
 struct SingleScatteringValue {
   double value = 0, error = 0;  // mm^-2, and a bound-style estimate of |value − true|
