@@ -3,6 +3,7 @@
 #include <cfloat>
 #include <cmath>
 
+#include "optics/fresnel.h"
 #include "parameter_error.h"
 
 namespace sss {
@@ -23,7 +24,11 @@ const char* diffusion_name(DiffusionCoefficient d) {
   return d == DiffusionCoefficient::classical ? "classical" : "grosjean";
 }
 
-MediumQuantities derive(const Medium& m, DiffusionCoefficient diffusion) {
+const char* exitance_name(Exitance e) {
+  return e == Exitance::flux ? "flux" : "flux-fluence";
+}
+
+MediumQuantities derive(const Medium& m, DiffusionCoefficient diffusion, Exitance exitance) {
   validate(m);
   MediumQuantities q;
   q.sigma_t_per_mm = m.sigma_s_per_mm + m.sigma_a_per_mm;
@@ -40,6 +45,12 @@ MediumQuantities derive(const Medium& m, DiffusionCoefficient diffusion) {
   const double eta = m.eta;
   q.fresnel_diffuse = -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta;
   q.mismatch = (1.0 + q.fresnel_diffuse) / (1.0 - q.fresnel_diffuse);
+  if (exitance == Exitance::flux_fluence) {
+    const double c1 = internal_fresnel_moment(eta, 1), c2 = internal_fresnel_moment(eta, 2);
+    q.mismatch = (1 + 3 * c2) / (1 - 2 * c1);
+    q.c_phi = 0.25 * (1 - 2 * c1);
+    q.c_e = 0.5 * (1 - 3 * c2);
+  }
   q.zb_mm = 2.0 * q.mismatch * q.diffusion_mm;
   return q;
 }

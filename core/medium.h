@@ -42,7 +42,20 @@ struct MediumQuantities {
   double fresnel_diffuse;  // Fdr(η), [JMLH01] polynomial fit
   double mismatch;         // A = (1 + Fdr)/(1 − Fdr)
   double zb_mm;            // extrapolation distance 2AD
+  // The exitance the exact models report, c_e J + c_phi Φ (J = −D ∂Φ/∂n the flux out):
+  // the paper's flux J (c_e = 1, c_phi = 0), or [HCJ13]'s flux and fluence.
+  double c_e = 1, c_phi = 0;
 };
+
+// How the exact sphere models turn the fluence at the surface into exitance (issue #21):
+//   flux           J = −D ∂Φ/∂n (the paper; robin: Φ/(2A)), A = (1 + Fdr)/(1 − Fdr) with
+//                  [JMLH01]'s fit of Fdr
+//   flux_fluence   [HCJ13]'s (pbrt-v4's cPhi, cE): (1 − 2C1)/4 Φ + (1 − 3C2)/2 J with the
+//                  internal Fresnel moments C_i (optics/fresnel.h), and the boundary's
+//                  A = (1 + 3C2)/(1 − 2C1) from the same moments; on the robin boundary
+//                  that exitance is Φ/(2A) itself
+enum class Exitance { flux, flux_fluence };
+const char* exitance_name(Exitance e);  // "flux", "flux-fluence"
 
 // Throws ParameterError naming the first parameter outside Domain.
 void validate(const Medium& medium);
@@ -56,7 +69,8 @@ const char* diffusion_name(DiffusionCoefficient d);  // "classical", "grosjean"
 // Validates, then derives §1's quantities; with Grosjean's D, σtr = sqrt(σa/D) and
 // zb = 2AD follow it (z0 = 1/σt' and α' stay).
 MediumQuantities derive(const Medium& medium,
-                        DiffusionCoefficient diffusion = DiffusionCoefficient::classical);
+                        DiffusionCoefficient diffusion = DiffusionCoefficient::classical,
+                        Exitance exitance = Exitance::flux);
 
 // Smallest radius the sphere model accepts for this medium: 1.01·z0.
 double min_radius_mm(const Medium& medium);

@@ -114,10 +114,12 @@ void fill_spheres(const ProfileOptions& options, SeriesSummer& summer,
     geometry.push_back(sphere_geometry(p.quantities, radius));
     free_at_entry.push_back(free_term(geometry.size() - 1, surface_point(0.0, radius)));
     const double tol = options.tolerance * free_at_entry.back();
-    series.push_back(robin ? robin_point_coefficients(p.quantities, radius, tol,
-                                                      options.max_terms, options.cancel)
-                           : sphere_series_coefficients(p.quantities, geometry.back(), tol,
-                                                        options.max_terms, options.cancel));
+    // The paper's series, or the surface factors' (robin; the flux-and-fluence exitance).
+    series.push_back(robin || p.quantities.c_phi != 0
+                         ? point_surface_coefficients(p.quantities, radius, options.model.boundary,
+                                                      tol, options.max_terms, options.cancel)
+                         : sphere_series_coefficients(p.quantities, geometry.back(), tol,
+                                                      options.max_terms, options.cancel));
   }
   SeriesSumRequest request;
   for (std::size_t ch = 0; ch < series.size(); ++ch) {
@@ -248,7 +250,7 @@ std::vector<Profile> sphere_profiles(const std::vector<Medium>& channels, double
   std::vector<Profile> profiles(channels.size());
   for (std::size_t ch = 0; ch < channels.size(); ++ch) {
     // The exact model's quantities (its diffusion coefficient); the dipoles keep [JMLH01]'s.
-    profiles[ch].quantities = derive(channels[ch], options.model.diffusion);
+    profiles[ch].quantities = model_quantities(channels[ch], options.model);
     validate_radius(channels[ch], radius_mm);
   }
   validate_options(options);

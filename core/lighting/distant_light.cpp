@@ -234,10 +234,15 @@ QuadratureValue integrate_kernel(const ThetaNodes& nodes, const Kernel& kernel) 
   return out;
 }
 
-// Jensen's total diffuse reflectance of the half-space per unit α': ½(e^{−k z0} + e^{−k zv}).
+// Jensen's total diffuse reflectance of the half-space per unit α': ½(e^{−k z0} + e^{−k zv});
+// with the flux-and-fluence exitance c_e times it plus c_phi ∫Φ dA, the dipole's fluence
+// integrated, e^{−k z0}(1 − e^{−2k zb})/(2Dk) (zb e^{−k z0}/D at k = 0).
 double half_space_total(const MediumQuantities& q) {
   const double k = q.sigma_tr_per_mm, zv = q.z0_mm + 2 * q.zb_mm;
-  return 0.5 * (std::exp(-k * q.z0_mm) + std::exp(-k * zv));
+  const double flux = 0.5 * (std::exp(-k * q.z0_mm) + std::exp(-k * zv));
+  if (q.c_phi == 0) return flux;
+  const double spread = k > 0 ? -std::expm1(-2 * k * q.zb_mm) / (2 * k) : q.zb_mm;
+  return q.c_e * flux + q.c_phi * std::exp(-k * q.z0_mm) * spread / q.diffusion_mm;
 }
 
 void require_not_cancelled(const std::atomic<bool>* cancel) {
@@ -322,7 +327,7 @@ std::vector<LitProfile> lit_profiles(const std::vector<Medium>& channels, double
   // `local` keep [JMLH01]'s.
   std::vector<MediumQuantities> dipole_q(channels.size());
   for (std::size_t ch = 0; ch < channels.size(); ++ch) {
-    out[ch].quantities = derive(channels[ch], options.model.diffusion);
+    out[ch].quantities = model_quantities(channels[ch], options.model);
     dipole_q[ch] = derive(channels[ch]);
     validate_radius(channels[ch], radius_mm);
     if (ch > 0 && channels[ch].eta != channels[0].eta)

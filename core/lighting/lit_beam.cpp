@@ -599,9 +599,15 @@ double flat_beam_exitance(const MediumQuantities& q, double eta, BoundaryModel b
   const double sin_t = std::sqrt(std::max(0.0, 1 - mu * mu)) / eta;
   const double cos_t = std::sqrt(1 - sin_t * sin_t);
   const double k = q.sigma_tr_per_mm, st = q.sigma_t_per_mm, zb = q.zb_mm;
-  const double total = boundary == BoundaryModel::extrapolated
-                           ? 0.5 * st * (1 + std::exp(-2 * k * zb)) / (st + k * cos_t)
-                           : st / ((st + k * cos_t) * (1 + k * zb));
+  double total = boundary == BoundaryModel::extrapolated
+                     ? 0.5 * st * (1 + std::exp(-2 * k * zb)) / (st + k * cos_t)
+                     : st / ((st + k * cos_t) * (1 + k * zb));
+  if (boundary == BoundaryModel::extrapolated && q.c_phi != 0) {
+    // The flux-and-fluence exitance: c_e times the flux plus c_phi ∫Φ dA, the fluence of
+    // each source at depth z = t cos θt and its image, (e^{−kz} − e^{−k(z + 2zb)})/(2Dk).
+    const double spread = k > 0 ? -std::expm1(-2 * k * zb) / (2 * k) : zb;
+    total = q.c_e * total + q.c_phi * st * spread / (q.diffusion_mm * (st + k * cos_t));
+  }
   return h * q.albedo * total;
 }
 

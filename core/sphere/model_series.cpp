@@ -78,6 +78,9 @@ FreeGeometry free_geometry(double r0, double depth, const SurfacePoint& p) {
 double free_kernel(const MediumQuantities& q, BoundaryModel boundary, const FreeGeometry& g) {
   const double k = q.sigma_tr_per_mm, d = std::sqrt(g.d_sq);
   if (boundary == BoundaryModel::robin) return 2 * std::exp(-k * d) / (q.zb_mm * d);
+  if (q.c_phi != 0)  // the flux and fluence exitance: c_e 4πJ + (c_phi/D) 4πDΦ
+    return (q.c_e * (k + 1 / d) * g.offset / g.d_sq + q.c_phi / (q.diffusion_mm * d)) *
+           std::exp(-k * d);
   return (k + 1 / d) * g.offset * std::exp(-k * d) / g.d_sq;
 }
 
@@ -116,6 +119,7 @@ SurfaceFactors surface_factors(const MediumQuantities& q, double radius_mm,
   f.series.resize(count);
   f.total.resize(count);
   f.s_surface.resize(count);
+  f.majorant.resize(count);
   Real t0 = x0 + 1, tr = xr + 1, tau = x0;  // t_{1/2}, τ_0 = t_{1/2} − 1
   Real rho = rho_half(k, r0, r_bnd, zb);     // ρ_ν(kR0, kR)
   const Real ratio = 1 - zb / r_bnd;
@@ -128,10 +132,22 @@ SurfaceFactors surface_factors(const MediumQuantities& q, double radius_mm,
       const Real e = two_nu * lambda * ik_r * rho * rho / r0;
       // The free flux's factor (2m+1)(1/R0² − λ IK(kR0)/R0) = (2m+1)(m+1+τ)/(R0²(2m+1+τ+σ)).
       const Real free = two_nu * (m + 1 + tau) / (r0 * r0 * (two_nu + tau + sigma));
-      f.series[m] = static_cast<double>(e);
-      f.total[m] = static_cast<double>(free + e);
+      if (q.c_phi != 0) {
+        // The fluence's factors (4πDΦ per U_m): the correction −(2m+1) IK(kR) ρ²/R0 (the
+        // flux's e over λ, written without the division), the free term (2m+1) IK(kR0)/R0.
+        const Real ce = q.c_e, cphi_d = q.c_phi / q.diffusion_mm;
+        const Real fluence = two_nu * ik_r * rho * rho / r0;
+        const Real free_fluence = two_nu * SSS_IK_PRODUCT(t0, s0[m], x2[0]) / r0;
+        f.series[m] = static_cast<double>(ce * e - cphi_d * fluence);
+        f.majorant[m] = static_cast<double>(ce * e + cphi_d * fluence);
+        f.total[m] = static_cast<double>(ce * (free + e) + cphi_d * (free_fluence - fluence));
+      } else {
+        f.series[m] = f.majorant[m] = static_cast<double>(e);
+        f.total[m] = static_cast<double>(free + e);
+      }
     } else {
       f.series[m] = static_cast<double>(robin_series_factor(m, tau, sigma, r0, zb));
+      f.majorant[m] = std::fabs(f.series[m]);
       f.total[m] = static_cast<double>(two_nu / (r0 * (r0 + zb * (m + sigma))));
     }
     rho *= SSS_RHO_STEP_FACTOR(ratio, s0[m], 1 / sr[m]);
@@ -142,30 +158,46 @@ SurfaceFactors surface_factors(const MediumQuantities& q, double radius_mm,
   return f;
 }
 
-SeriesCoefficients robin_point_coefficients(const MediumQuantities& q, double radius_mm,
-                                            double tolerance_abs, std::size_t max_terms,
-                                            const std::atomic<bool>* cancel) {
+SeriesCoefficients point_surface_coefficients(const MediumQuantities& q, double radius_mm,
+                                              BoundaryModel boundary, double tolerance_abs,
+                                              std::size_t max_terms,
+                                              const std::atomic<bool>* cancel) {
+  const bool robin = boundary == BoundaryModel::robin;
   const Real k = q.sigma_tr_per_mm, r0 = radius_mm, z0 = q.z0_mm, zb = q.zb_mm;
-  const Real r_src = r0 - z0, x0 = k * r0;
-  const Real x2[2] = {(k * r_src) * (k * r_src), x0 * x0};
+  const Real r_src = r0 - z0, x0 = k * r0, r_bnd = r0 + zb, xr = k * r_bnd;
+  // Arguments of the s blocks: the source, the surface and (extrapolated) the zero sphere.
+  const Real x2[3] = {(k * r_src) * (k * r_src), x0 * x0, xr * xr};
   const Real ratio = 1 - z0 / r0;
   Real u = std::sqrt(r0 / r_src) * rho_half(k, r_src, r0, z0);  // U_0
   Real t0 = x0 + 1, tau = x0;
+  // Extrapolated: ρ_ν(kR0, kR) and t_ν(kR), as in surface_factors.
+  Real rho = robin ? 0 : rho_half(k, r0, r_bnd, zb), tr = xr + 1;
+  const Real surface_ratio = 1 - zb / r_bnd;
+  const Real ce = q.c_e, cphi_d = q.c_phi / q.diffusion_mm;
   SeriesCoefficients out;
   out.tail_bound = INFINITY;
   Real sum = 0, order_weighted = 0;
-  std::vector<Real> s_src(kBlock), s_srf(kBlock);
-  Real* s_out[2] = {s_src.data(), s_srf.data()};
+  std::vector<Real> s_src(kBlock), s_srf(kBlock), s_bnd(kBlock);
+  Real* s_out[3] = {s_src.data(), s_srf.data(), s_bnd.data()};
   std::size_t block = 64;
   for (std::size_t m0 = 0; m0 < max_terms && !out.converged;
        m0 += block, block = std::min(kBlock, 2 * block)) {
     if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
     const std::size_t count = std::min(block, max_terms - m0);
-    backward_s_block(m0, count, 2, x2, x0, s_out);
+    backward_s_block(m0, count, robin ? 2 : 3, x2, robin ? x0 : xr, s_out);
     for (std::size_t i = 0; i < count; ++i) {
       const std::size_t m = m0 + i;
       const Real sigma = x2[1] * s_srf[i];
-      const Real c_m = robin_series_factor(m, tau, sigma, r0, zb) * u;
+      Real factor;
+      if (robin) {
+        factor = robin_series_factor(m, tau, sigma, r0, zb);
+      } else {  // c_e E_m minus c_phi/D times the fluence's (2m+1) IK(kR) ρ²/R0
+        const Real two_nu = 2 * m + 1, fluence = two_nu * SSS_IK_PRODUCT(tr, s_bnd[i], x2[2]) * rho * rho / r0;
+        factor = ce * (m + sigma) / r0 * fluence - cphi_d * fluence;
+        rho *= SSS_RHO_STEP_FACTOR(surface_ratio, s_srf[i], 1 / s_bnd[i]);
+        tr = SSS_T_FORWARD(tr, Real(2 * m + 3), x2[2]);
+      }
+      const Real c_m = factor * u;
       out.c.push_back(static_cast<double>(c_m));
       sum += c_m;
       order_weighted += m * std::fabs(c_m);
@@ -180,8 +212,19 @@ SeriesCoefficients robin_point_coefficients(const MediumQuantities& q, double ra
         break;
       }
       if (!(step < 1)) continue;
-      // Σ_{m'>m} |B_m'| U_m' ≤ b(m+1) U_{m+1}/(1 − Q), b decreasing in m.
-      const Real tail = kBoundMargin * robin_factor_bound(m + 1, x2[1], r0, zb) * u / (1 - step);
+      Real tail;
+      if (robin) {
+        // Σ_{m'>m} |B_m'| U_m' ≤ b(m+1) U_{m+1}/(1 − Q), b decreasing in m.
+        tail = kBoundMargin * robin_factor_bound(m + 1, x2[1], r0, zb) * u / (1 - step);
+      } else {
+        // |F_n| ≤ b(n) ρ_n² with b(n) = (c_e (n + x0²/(2n+3))/R0 + c_phi/D)/R0 ((2n+1) IK ≤ 1,
+        // σ ≤ x0²/(2n+3)), ρ falling by R0/R an order at least and U by Q: the tail from
+        // n = m + 1 is at most ρ_n² U_n [b(n)/(1 − q) + c_e q/(R0² (1 − q)²)], q = Q (R0/R)².
+        const Real n = m + 1, qq = step * surface_ratio * surface_ratio;
+        const Real b = (ce * (n + x2[1] / (2 * n + 3)) / r0 + cphi_d) / r0;
+        tail = kBoundMargin * rho * rho * u *
+               (b / (1 - qq) + ce * qq / (r0 * r0 * (1 - qq) * (1 - qq)));
+      }
       out.tail_bound = static_cast<double>(tail);
       if (tail <= tolerance_abs) {
         out.converged = true;
@@ -196,7 +239,7 @@ SeriesCoefficients robin_point_coefficients(const MediumQuantities& q, double ra
 
 double point_free_term(const MediumQuantities& q, const SphereGeometry& g,
                        BoundaryModel boundary, const SurfacePoint& p) {
-  if (boundary == BoundaryModel::extrapolated) return free_space_term(q, g, p);
+  if (boundary == BoundaryModel::extrapolated && q.c_phi == 0) return free_space_term(q, g, p);
   return free_kernel(q, boundary, free_geometry(g.radius_mm, q.z0_mm, p));
 }
 
@@ -443,6 +486,8 @@ FreeTermValue beam_free_term(const MediumQuantities& q, double radius_mm,
     // v = 2R0 − t = 2R0 − t* − ρ sinh u near the far pole.
     const double offset =
         t <= r0 ? foot + t * (c - h) : far_pole + (far_pole - rho * sh) * (h - c);
+    if (q.c_phi != 0)  // flux and fluence: + (c_phi/D) e^{−kd}/d · dt/du
+      return w * (q.c_e * (k + 1 / d) * offset / d + q.c_phi / q.diffusion_mm);
     return w * (k + 1 / d) * offset / d;  // (k + 1/d) offset e^{−kd}/d² · dt/du
   };
   // The exponent E = −σt' t − k d falls monotonically in u (σt' > k). Panels over which
@@ -732,13 +777,15 @@ BeamSeries beam_series(const MediumQuantities& q, double radius_mm, BoundaryMode
     std::size_t count = std::min<std::size_t>(max_terms, 64 + static_cast<std::size_t>(20 * r0 / zb));
     for (;;) {
       const SurfaceFactors f = surface_factors(q, r0, boundary, count);
-      // Tail of E: geometric with the last step ratio (E_m decreasing from its maximum on).
+      // Tail of E: geometric with the last step ratio (E_m decreasing from its maximum on;
+      // the flux-and-fluence factors, of either sign, through their positive majorant).
+      const std::vector<double>& e_bound = f.majorant;
       std::size_t m_cut = count;
       double tail = INFINITY;
       for (std::size_t m = 8; m + 1 < count; ++m) {
-        const double step = f.series[m + 1] / f.series[m];
+        const double step = e_bound[m + 1] / e_bound[m];
         if (!(step < 1)) continue;
-        const double bound = f.series[m + 1] / (1 - step) * 1.01;  // 1% margin on Q's drift
+        const double bound = e_bound[m + 1] / (1 - step) * 1.01;  // 1% margin on Q's drift
         if (bound <= tolerance_abs) {
           m_cut = m + 1;
           tail = bound;
@@ -753,7 +800,7 @@ BeamSeries beam_series(const MediumQuantities& q, double radius_mm, BoundaryMode
           out.c.sum += out.c.c[m];
           out.c.order_weighted_sum += m * std::fabs(out.c.c[m]);
         }
-        out.c.tail_bound = std::isfinite(tail) ? tail : f.series.back() * count;
+        out.c.tail_bound = std::isfinite(tail) ? tail : e_bound.back() * count;
         out.c.converged = std::isfinite(tail);
         return out;
       }

@@ -30,17 +30,24 @@ struct SurfaceFactors {
                                   // + ... = the free flux's factor plus E_m; robin
                                   // (2m+1)/(R0²(1 + zb λ_m))
   std::vector<double> s_surface;  // s_ν(kR0), the denominator of the U_m steps
+  // A positive majorant of |series| for its tail bounds: `series` itself, but for the
+  // flux-and-fluence exitance c_e E_m + (c_phi/D)(2m+1) IK(kR) ρ²/R0 (whose difference
+  // `series` is, of either sign).
+  std::vector<double> majorant;
 };
 SurfaceFactors surface_factors(const MediumQuantities& q, double radius_mm,
                                BoundaryModel boundary, std::size_t count);
 
-// The point source's series for the robin boundary, c_m = B_m U_m(R0 − z0), in long double,
-// until the rigorous tail bound |B_m| ≤ (2R0 + zb + zb(kR0)²/m)/(R0 zb (R0 + zb m)) (m ≥ 2)
-// times U_{M+1}/(1 − Q) is below tolerance_abs (Q the last step ratio of U, assumed
-// non-increasing as in sphere_series.h). The c_m change sign; `sum` is Σ|c_m|.
-SeriesCoefficients robin_point_coefficients(const MediumQuantities& q, double radius_mm,
-                                            double tolerance_abs, std::size_t max_terms,
-                                            const std::atomic<bool>* cancel = nullptr);
+// The point source's series on the surface factors, c_m = F_m U_m(R0 − z0), in long double:
+// robin F_m = B_m, until the rigorous tail bound |B_m| ≤ (2R0 + zb + zb(kR0)²/m)/(R0 zb
+// (R0 + zb m)) (m ≥ 2) times U_{M+1}/(1 − Q) is below tolerance_abs (Q the last step ratio
+// of U, assumed non-increasing as in sphere_series.h); extrapolated (the flux-and-fluence
+// exitance, issue #21) F_m = c_e E_m − (c_phi/D)(2m+1) IK(kR) ρ_m²/R0, with the bound in
+// the .cpp. The c_m change sign; `sum` is their signed sum.
+SeriesCoefficients point_surface_coefficients(const MediumQuantities& q, double radius_mm,
+                                              BoundaryModel boundary, double tolerance_abs,
+                                              std::size_t max_terms,
+                                              const std::atomic<bool>* cancel = nullptr);
 
 // The free term of the point source at r' = R0 − z0, in the units of the series (4π J):
 // extrapolated the flux, free_space_term (sphere_series.h); robin 2 e^{−kd}/(zb d).

@@ -20,6 +20,17 @@ double mirrored_flux(double k, double rho, double z) {
   return z * (k + 1 / r) * std::exp(-k * r) / r_sq;
 }
 
+// Fluence factor 4πD Φ of a source at depth z and its image at −(z + 2zb), at ρ; `scale`
+// (if given) gets the two terms' sum, the size of the difference's rounding (they cancel
+// far from the source).
+double mirrored_fluence(double k, double rho, double z, double zb, double* scale = nullptr) {
+  const double r1 = std::sqrt(rho * rho + z * z), z2 = z + 2 * zb;
+  const double r2 = std::sqrt(rho * rho + z2 * z2);
+  const double real = std::exp(-k * r1) / r1, image = std::exp(-k * r2) / r2;
+  if (scale) *scale = real + image;
+  return real - image;
+}
+
 // Edges on [0, end]: geometric from `first` up to `width`, then uniform of `width`.
 std::vector<double> edges_to(double end, double first, double width) {
   std::vector<double> e{0.0};
@@ -42,18 +53,27 @@ FreeTermValue planar_model(const MediumQuantities& q, const SphereModel& model, 
   double scale = kInv4Pi;
   if (model.source == SourceModel::point) {
     if (model.boundary == BoundaryModel::extrapolated) {
-      const double value = planar_dipole(q, rho);
-      return {value, 16 * DBL_EPSILON * value};
+      double value = planar_dipole(q, rho), size = value;
+      // The flux-and-fluence exitance: c_e J + c_phi Φ, Φ the dipole's fluence.
+      if (q.c_phi != 0) {
+        double terms = 0;
+        const double phi = kInv4Pi / q.diffusion_mm * mirrored_fluence(k, rho, z0, zb, &terms);
+        size = q.c_e * value + q.c_phi * kInv4Pi / q.diffusion_mm * terms;
+        value = q.c_e * value + q.c_phi * phi;
+      }
+      return {value, 16 * DBL_EPSILON * size};
     }
     scale = 2 * kInv4Pi;
     v = adaptive_kronrod(
         [&](double w) { return std::exp(-w) * mirrored_flux(k, rho, z0 + zb * w); },
         edges_to(kCutoff, first / zb, std::max(1.0, z0 / zb)), rel_tol);
   } else if (model.boundary == BoundaryModel::extrapolated) {
+    const double ce = q.c_e, cphi_d = q.c_phi / q.diffusion_mm;
     v = adaptive_kronrod(
         [&](double t) {
-          return st * std::exp(-st * t) *
-                 (mirrored_flux(k, rho, t) + mirrored_flux(k, rho, t + 2 * zb));
+          const double flux = mirrored_flux(k, rho, t) + mirrored_flux(k, rho, t + 2 * zb);
+          if (cphi_d == 0) return st * std::exp(-st * t) * flux;
+          return st * std::exp(-st * t) * (ce * flux + cphi_d * mirrored_fluence(k, rho, t, zb));
         },
         edges_to(kCutoff / st, first, 2 / st), rel_tol);
   } else {

@@ -23,6 +23,7 @@ std::optional<BoundaryModel> boundary_from_name(const std::string& name) {
 std::string model_label(const SphereModel& m) {
   return std::string(source_name(m.source)) + "/" + boundary_name(m.boundary) +
          (m.diffusion == DiffusionCoefficient::grosjean ? "/grosjean" : "") +
+         (m.exitance == Exitance::flux_fluence ? "/ff" : "") +
          (m.single_scattering ? "+ss" : "");
 }
 
@@ -37,9 +38,16 @@ std::string model_description(const SphereModel& m) {
          (m.diffusion == DiffusionCoefficient::grosjean
               ? "; Grosjean's diffusion coefficient D = (2 sigma_a + sigma_s')/(3 sigma_t'^2)"
               : "") +
+         (m.exitance == Exitance::flux_fluence
+              ? "; flux-and-fluence exitance (1 - 2C1)/4 fluence + (1 - 3C2)/2 flux, A = (1 + 3C2)/(1 - 2C1)"
+              : "") +
          (m.single_scattering
               ? "; plus single scattering (exact geometry, Henyey-Greenstein phase with g)"
               : "");
+}
+
+MediumQuantities model_quantities(const Medium& medium, const SphereModel& m) {
+  return derive(medium, m.diffusion, m.exitance);
 }
 
 bool diverges_at_ends(const SphereModel& m) {

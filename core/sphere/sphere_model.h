@@ -10,6 +10,8 @@
 //   robin         the partial-current condition Φ + 2AD ∂Φ/∂r = 0 on r = R0, J = Φ/(2A)
 //   grosjean      Grosjean's diffusion coefficient D = (2σa + σs')/(3σt'²) [HCJ13] for
 //                 the series and free terms instead of 1/(3σt') (medium.h)
+//   ff            [HCJ13]'s flux-and-fluence exitance with the boundary's A from the same
+//                 Fresnel moments (medium.h: Exitance)
 //   +ss           the single-scattering term added (sphere/single_scattering.h; issue #21):
 //                 exact geometry, HG phase with the medium's g, unreduced σs and σt
 #pragma once
@@ -30,9 +32,11 @@ struct SphereModel {
   BoundaryModel boundary = BoundaryModel::extrapolated;
   bool single_scattering = false;
   DiffusionCoefficient diffusion = DiffusionCoefficient::classical;
+  Exitance exitance = Exitance::flux;
   bool operator==(const SphereModel& o) const {
     return source == o.source && boundary == o.boundary &&
-           single_scattering == o.single_scattering && diffusion == o.diffusion;
+           single_scattering == o.single_scattering && diffusion == o.diffusion &&
+           exitance == o.exitance;
   }
   bool operator!=(const SphereModel& o) const { return !(*this == o); }
 };
@@ -42,12 +46,15 @@ const char* boundary_name(BoundaryModel b);  // "extrapolated", "robin"
 std::optional<SourceModel> source_from_name(const std::string& name);
 std::optional<BoundaryModel> boundary_from_name(const std::string& name);
 
-// "point/extrapolated", "beam/robin+ss", "beam/robin/grosjean+ss", ...: the short label
-// of plots and tables.
+// "point/extrapolated", "beam/robin+ss", "beam/extrapolated/grosjean/ff+ss", ...: the
+// short label of plots and tables.
 std::string model_label(const SphereModel& m);
 // One line for the `#` metadata and the status line, e.g. "beam of sources along the
 // refracted ray; partial-current (Robin) boundary on R0, J = Φ/(2A)".
 std::string model_description(const SphereModel& m);
+
+// The medium's quantities as this model uses them (its diffusion coefficient and exitance).
+MediumQuantities model_quantities(const Medium& medium, const SphereModel& m);
 
 // Whether the pencil profile diverges where the beam enters and leaves, s = 0 and s = πR0
 // (the beam of sources, single scattering): distances there are refused.

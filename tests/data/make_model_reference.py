@@ -130,6 +130,9 @@ M_EXACT = 2000   # beam/robin: exact orders before the fitted tail
 # everything else as above, for these media (where D differs: 1e-4 and 25 %), written to
 # model_reference_grosjean.csv.
 DIFFUSION = "classical"
+# --exitance flux-fluence (issue #21): [HCJ13]'s ce J + cphi Phi with A from the same Fresnel
+# moments, for the same media and radii as grosjean, written to model_reference_ff.csv.
+EXITANCE = "flux"
 GROSJEAN_MATERIALS = [
     ("paper", "1", "0.01", "1.3"),
     ("absorbing", "1", "0.5", "1.3"),
@@ -155,6 +158,24 @@ def distances(model, radius):
     return d
 
 
+def fresnel_moments(eta):
+    """C_i = int_0^1 R(mu) mu^i dmu, i = 1, 2, R the reflectance of light inside (1 beyond
+    the critical angle), from the s and p amplitudes."""
+    def refl(mu):
+        st2 = eta**2 * (1 - mu**2)
+        if st2 >= 1:
+            return mpf(1)
+        ct = mp.sqrt(1 - st2)
+        rs = (eta * mu - ct) / (eta * mu + ct)
+        rp = (mu - eta * ct) / (mu + eta * ct)
+        return (rs**2 + rp**2) / 2
+    muc = mp.sqrt(1 - 1 / eta**2) if eta > 1 else mpf(0)
+    out = []
+    for i in (1, 2):
+        out.append(muc ** (i + 1) / (i + 1) + mp.quad(lambda mu: refl(mu) * mu**i, [muc, 1]))
+    return out
+
+
 class Medium:
     def __init__(self, ss, sa, eta):
         self.ss, self.sa, self.eta = mpf(ss), mpf(sa), mpf(eta)
@@ -170,6 +191,11 @@ class Medium:
         # the decimal constants, exactly (as make_sphere_reference.py)
         fdr = -mpf("1.440") / e**2 + mpf("0.710") / e + mpf("0.668") + mpf("0.0636") * e
         self.A = (1 + fdr) / (1 - fdr)
+        self.ce, self.cphi = mpf(1), mpf(0)  # exitance ce J + cphi Phi
+        if EXITANCE == "flux-fluence":  # [HCJ13]: A and the exitance from the Fresnel moments
+            c1, c2 = fresnel_moments(e)
+            self.A = (1 + 3 * c2) / (1 - 2 * c1)
+            self.ce, self.cphi = (1 - 3 * c2) / 2, (1 - 2 * c1) / 4
         self.zb = 2 * self.A * self.D
 
 
@@ -362,9 +388,11 @@ class Sphere:
 
 # ---------------------------------------------------------------- point/extrapolated & beam/extrapolated
 
-def extrapolated_coefficients(sph, source_h, nmax):
+def extrapolated_coefficients(sph, source_h, nmax, fluence=False):
     """c_m, m < nmax, of the correction series for the extrapolated boundary; source_h(m) is the
-    source's hhat_m (point) or its depth integral (beam), divided by R0^m."""
+    source's hhat_m (point) or its depth integral (beam), divided by R0^m.  fluence: the
+    coefficients f_m of 4 pi D Phi(R0) = kernel - sum f_m P_m instead (hhat_m(R0) in place
+    of its derivative)."""
     med, R0, R = sph.med, sph.R0, sph.R
     k = med.k
     coefs = []
@@ -378,7 +406,8 @@ def extrapolated_coefficients(sph, source_h, nmax):
             pq = (m + s1R / s0R) + (k * R * rho[m] - m)
         else:
             pq = mpf(2 * m + 1)
-        cm = (2 * m + 1) * source_h(m) * (R0 / R) ** (2 * m) * (m * s0R0 + s1R0) / (R0 * R * s0R**2 * pq)
+        radial = s0R0 * R0 if fluence else (m * s0R0 + s1R0)
+        cm = (2 * m + 1) * source_h(m) * (R0 / R) ** (2 * m) * radial / (R0 * R * s0R**2 * pq)
         coefs.append(cm)
     return coefs
 
@@ -393,16 +422,19 @@ def point_extrapolated(med, R0, dists):
             r2 = mp.sqrt(rho**2 + (z0 + 2 * zb) ** 2)
             v = (z0 * (k + 1 / r1) * mp.exp(-k * r1) / r1**2
                  + (z0 + 2 * zb) * (k + 1 / r2) * mp.exp(-k * r2) / r2**2) / (4 * mp.pi)
-            rows.append((s, v, mpf(10) ** -30))
+            phi = (mp.exp(-k * r1) / r1 - mp.exp(-k * r2) / r2) / (4 * mp.pi * med.D)
+            rows.append((s, med.ce * v + med.cphi * phi, mpf(10) ** -30))
         return rows
     sph = Sphere(med, R0)
     rp = sph.R0 - med.z0
     q = rp * sph.R0 / sph.R**2
     nmax = int(math.log(1e-34) / math.log(float(q))) + 60
-    coefs = extrapolated_coefficients(
-        sph, lambda m: (rp / sph.R0) ** m * hser(m, med.k, rp)[0], nmax)
+    source = lambda m: (rp / sph.R0) ** m * hser(m, med.k, rp)[0]
+    coefs = extrapolated_coefficients(sph, source, nmax)
     assert all(c > 0 for c in coefs[1:])
     qt = tail_ratio(coefs)
+    ff = med.cphi != 0
+    fcoefs = extrapolated_coefficients(sph, source, nmax, fluence=True) if ff else None
     for s in dists:
         th = mpf(s) / sph.R0
         ct = mp.cos(th)
@@ -410,7 +442,12 @@ def point_extrapolated(med, R0, dists):
         ser = legendre_sums([coefs], ct)[0]
         v = (free + ser) / (4 * mp.pi)
         tail = 2 * coefs[-1] * qt / (1 - qt)  # |P_m| <= 1, geometric tail, factor 2 spare
-        rows.append((s, v, tail / (4 * mp.pi) / abs(v) + mpf(10) ** -30))
+        err = tail / (4 * mp.pi) / abs(v)
+        if ff:  # + cphi Phi(R0); the fluence's f_m fall faster than the c_m
+            phi = (sph.kernel(rp, ct) - legendre_sums([fcoefs], ct)[0]) / (4 * mp.pi * med.D)
+            v = med.ce * v + med.cphi * phi
+            err = (med.ce + med.cphi / med.D) * tail / (4 * mp.pi) / abs(v)
+        rows.append((s, v, err + mpf(10) ** -30))
     return rows
 
 
@@ -424,8 +461,10 @@ def beam_extrapolated(med, R0, dists):
             def f(t):
                 r1 = mp.sqrt(rho**2 + t**2)
                 r2 = mp.sqrt(rho**2 + (t + 2 * zb) ** 2)
-                return st * mp.exp(-st * t) * (t * (k + 1 / r1) * mp.exp(-k * r1) / r1**2
-                                               + (t + 2 * zb) * (k + 1 / r2) * mp.exp(-k * r2) / r2**2)
+                flux = (t * (k + 1 / r1) * mp.exp(-k * r1) / r1**2
+                        + (t + 2 * zb) * (k + 1 / r2) * mp.exp(-k * r2) / r2**2)
+                fluence = (mp.exp(-k * r1) / r1 - mp.exp(-k * r2) / r2) / med.D
+                return st * mp.exp(-st * t) * (med.ce * flux + med.cphi * fluence)
             pts = graded_points(mpf(0), mpf(60) / st + 4 * rho, mpf(0), rho, [1 / st, 5 / st, 20 / st]) + [mp.inf]
             pts = sorted(set(pts))
             v, e = quad2(f, pts)
@@ -442,6 +481,8 @@ def beam_extrapolated(med, R0, dists):
     coefs = extrapolated_coefficients(sph, H, nmax)
     assert all(c > 0 for c in coefs[1:])
     qt = tail_ratio(coefs)
+    ff = med.cphi != 0
+    fcoefs = extrapolated_coefficients(sph, H, nmax, fluence=True) if ff else None
     # spot check of H_m against direct quadrature of the depth integral
     for m in (0, 3, 40):
         def hd(zeta, m=m):
@@ -458,6 +499,13 @@ def beam_extrapolated(med, R0, dists):
         v = (free + ser) / (4 * mp.pi)
         tail = 2 * coefs[-1] * qt / (1 - qt)
         err = (tail + e_free) / (4 * mp.pi) / abs(v) + mpf(10) ** -30
+        if ff:  # + cphi Phi(R0): the fluence's free term over depth and its series
+            ffree, e_ffree = quad2(lambda z: sph.beam_weight(z) * sph.kernel(z, ct), sph.zeta_points(th, [0]))
+            phi = (ffree - legendre_sums([fcoefs], ct)[0]) / (4 * mp.pi * med.D)
+            flux_v = v
+            v = med.ce * flux_v + med.cphi * phi
+            err = ((med.ce + med.cphi / med.D) * tail + med.ce * e_free
+                   + med.cphi / med.D * e_ffree) / (4 * mp.pi) / abs(v) + mpf(10) ** -30
         if k == 0:
             # independent: the Kelvin image (point image at R^2/zeta, strength -R/zeta) in real space
             R = sph.R
@@ -469,8 +517,9 @@ def beam_extrapolated(med, R0, dists):
                 return sph.beam_weight(z) * ((sph.R0 - z * ct) / d**3 - (R / abs(z)) * (sph.R0 - zi * ct) / di**3)
             kv, ke = quad2(kel, sph.zeta_points(th, [0]))
             kv /= 4 * mp.pi
-            assert abs(kv / v - 1) < mpf(10) ** -20 + err, ("Kelvin beam", s, kv, v)
-            kworst = max(kworst, abs(kv / v - 1))
+            fv = flux_v if ff else v
+            assert abs(kv / fv - 1) < mpf(10) ** -20 + err, ("Kelvin beam", s, kv, fv)
+            kworst = max(kworst, abs(kv / fv - 1))
         rows.append((s, v, err))
     log("  beam/extrapolated R0=%g %s: %d terms%s" % (float(sph.R0), med_name(med), nmax,
         ", Kelvin real-space image vs series %.1e" % float(kworst) if k == 0 else ""))
@@ -909,13 +958,18 @@ def main():
                     help="beam/robin: exact orders before the fitted tail (validation: vary it)")
     ap.add_argument("--dps", type=int, default=DPS, help="working precision (validation: raise it)")
     ap.add_argument("--diffusion", choices=("classical", "grosjean"), default="classical")
+    ap.add_argument("--exitance", choices=("flux", "flux-fluence"), default="flux")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
-    global DIFFUSION
-    DIFFUSION = args.diffusion
-    grosjean = DIFFUSION == "grosjean"
+    global DIFFUSION, EXITANCE
+    DIFFUSION, EXITANCE = args.diffusion, args.exitance
+    ff = EXITANCE == "flux-fluence"
+    if ff and DIFFUSION != "classical":
+        ap.error("--exitance flux-fluence with the classical D only")
+    grosjean = DIFFUSION == "grosjean" or ff  # the same media and radii, no global checks
     if args.out is None:
-        args.out = os.path.join(HERE, "model_reference_grosjean.csv" if grosjean else "model_reference.csv")
+        args.out = os.path.join(HERE, "model_reference_ff.csv" if ff else
+                                "model_reference_grosjean.csv" if grosjean else "model_reference.csv")
     M_EXACT, DPS = args.m_exact, args.dps
     mp.dps = DPS
     jobs = []
@@ -939,10 +993,12 @@ def main():
         path = args.out
         with open(path, "w") as f:
             f.write("# Exact-sphere model reference (issue #12): pencil beam entering normally at the pole.\n")
-            if grosjean:
+            if DIFFUSION == "grosjean":
                 f.write("# Diffusion coefficient: Grosjean's, D = (2 sigma_a + sigma_s')/(3 sigma_t'^2) (issue #21).\n")
+            if ff:
+                f.write("# Exitance: flux and fluence, (1 - 3C2)/2 J + (1 - 2C1)/4 Phi, A = (1 + 3C2)/(1 - 2C1) (issue #21).\n")
             f.write("# Generated by: python3 tests/data/make_model_reference.py%s   (from the repository root)\n"
-                    % (" --diffusion grosjean" if grosjean else ""))
+                    % (" --exitance flux-fluence" if ff else " --diffusion grosjean" if grosjean else ""))
             f.write("# mpmath %s (backend %s), Python %s, date %s, run time %.0f s, mp.dps %d\n"
                     % (mpmath.__version__, mpmath.libmp.BACKEND, sys.version.split()[0],
                        datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M UTC"), elapsed, DPS))

@@ -2,6 +2,7 @@
 // the kernels' Legendre coefficients from the Bessel blocks, and their tail bounds, each
 // against an independent computation.
 #include <catch2/catch.hpp>
+#include <utility>
 #include <algorithm>
 #include <cfloat>
 #include <chrono>
@@ -147,13 +148,19 @@ TEST_CASE("The exact point kernel's total series matches the free term plus corr
   // Two formulations: `profile` sums the correction series and adds the closed-form free
   // term; here the free term's own Legendre coefficients are part of f_m (both checked
   // against mpmath elsewhere: tests/data/sphere_reference.csv, model_reference.csv).
+  // Also the flux-and-fluence exitance (issue #21), whose total factor adds the fluence's
+  // free term in Legendre form.
   const auto unit_weight = [](std::size_t) { return 1.0; };
-  for (BoundaryModel boundary : {BoundaryModel::extrapolated, BoundaryModel::robin}) {
+  for (const auto& [boundary, exitance] :
+       {std::pair{BoundaryModel::extrapolated, Exitance::flux},
+        std::pair{BoundaryModel::robin, Exitance::flux},
+        std::pair{BoundaryModel::extrapolated, Exitance::flux_fluence}}) {
     for (const Medium& m : {Medium{1.0, 0.01, 1.3}, Medium{2.19, 0.0021, 1.5}, Medium{1.0, 0.0, 1.3}}) {
-      const MediumQuantities q = derive(m);
+      const MediumQuantities q = derive(m, DiffusionCoefficient::classical, exitance);
       for (double radius : {5.0, 50.0}) {
         ProfileOptions o;
         o.model.boundary = boundary;
+        o.model.exitance = exitance;
         o.dipoles = false;
         const std::vector<double> distances = {1e-3 * radius, 0.05 * radius, 0.5 * radius,
                                                2.0 * radius, 3.0 * radius};
@@ -161,7 +168,7 @@ TEST_CASE("The exact point kernel's total series matches the free term plus corr
         const double tol = 1e-13 * 4 * M_PI * p.peak;
         const KernelCoefficients c = point_kernel_coefficients(q, radius, boundary, unit_weight, tol);
         for (std::size_t i = 0; i < distances.size(); ++i) {
-          INFO(boundary_name(boundary) << " sigma_s " << m.sigma_s_per_mm << " sigma_a "
+          INFO(boundary_name(boundary) << " " << exitance_name(exitance) << " sigma_s " << m.sigma_s_per_mm << " sigma_a "
                                        << m.sigma_a_per_mm << " R0 " << radius << " s "
                                        << distances[i]);
           const double allowed = (c.tail + 8 * DBL_EPSILON * sum_abs(c.a)) / (4 * M_PI) +

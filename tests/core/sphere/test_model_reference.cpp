@@ -31,8 +31,9 @@ struct ModelReferenceRow {
   double est_rel_err = 0;
 };
 
+// `variant`: the diffusion coefficient and exitance every row's model takes.
 std::vector<ModelReferenceRow> load_model_reference(const std::string& file,
-                                                    DiffusionCoefficient diffusion) {
+                                                    const SphereModel& variant) {
   const std::string path = std::string(SSS_TEST_DATA_DIR) + "/" + file;
   std::vector<ModelReferenceRow> rows;
   for (const auto& f :
@@ -47,7 +48,8 @@ std::vector<ModelReferenceRow> load_model_reference(const std::string& file,
     REQUIRE(source.has_value());
     REQUIRE(boundary.has_value());
     r.model = {*source, *boundary};
-    r.model.diffusion = diffusion;
+    r.model.diffusion = variant.diffusion;
+    r.model.exitance = variant.exitance;
     r.medium = {std::strtod(f[1].c_str(), nullptr), std::strtod(f[2].c_str(), nullptr),
                 std::strtod(f[3].c_str(), nullptr)};
     r.radius_mm = std::strtod(f[4].c_str(), nullptr);  // "inf" reads as +inf
@@ -74,12 +76,19 @@ std::string where(const ModelReferenceRow& r) {
   return buf;
 }
 
-// Every row of `file` against sphere_profile with the row's model and `diffusion`: the
+SphereModel variant(DiffusionCoefficient diffusion, Exitance exitance) {
+  SphereModel m;
+  m.diffusion = diffusion;
+  m.exitance = exitance;
+  return m;
+}
+
+// Every row of `file` against sphere_profile with the row's model in `variant`: the
 // error estimate honest at every row, and the relative contract where the reference is at
 // least `relative_from` of its case's largest value (0: every row at s ≥ 0.5 mm).
-void check_models_against(const std::string& file, DiffusionCoefficient diffusion,
+void check_models_against(const std::string& file, const SphereModel& variant,
                           std::size_t min_rows, double relative_from) {
-  const std::vector<ModelReferenceRow> rows = load_model_reference(file, diffusion);
+  const std::vector<ModelReferenceRow> rows = load_model_reference(file, variant);
   REQUIRE(rows.size() >= min_rows);
 
   // One profile per (model, medium, radius): the rows of a case in file order.
@@ -165,7 +174,7 @@ void check_models_against(const std::string& file, DiffusionCoefficient diffusio
 
 TEST_CASE("source and boundary models match the independent mpmath reference",
           "[core][sphere][reference][model]") {
-  check_models_against("model_reference.csv", DiffusionCoefficient::classical, 100, 0);
+  check_models_against("model_reference.csv", SphereModel{}, 100, 0);
 }
 
 // Issue #21: the same four models with Grosjean's diffusion coefficient, against the same
@@ -177,5 +186,16 @@ TEST_CASE("source and boundary models match the independent mpmath reference",
 TEST_CASE("the models with Grosjean's diffusion coefficient match the independent mpmath "
           "reference",
           "[core][sphere][reference][model][grosjean]") {
-  check_models_against("model_reference_grosjean.csv", DiffusionCoefficient::grosjean, 80, 1e-8);
+  check_models_against("model_reference_grosjean.csv",
+                       variant(DiffusionCoefficient::grosjean, Exitance::flux), 80, 1e-8);
+}
+
+// Issue #21: the flux-and-fluence exitance ((1 − 3C2)/2 J + (1 − 2C1)/4 Φ, A from the same
+// Fresnel moments) against the script run with --exitance flux-fluence (its fluence series
+// and moments computed independently), on the same media and with the same contracts.
+TEST_CASE("the models with the flux-and-fluence exitance match the independent mpmath "
+          "reference",
+          "[core][sphere][reference][model][flux-fluence]") {
+  check_models_against("model_reference_ff.csv",
+                       variant(DiffusionCoefficient::classical, Exitance::flux_fluence), 80, 1e-8);
 }

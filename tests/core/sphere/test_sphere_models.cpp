@@ -271,23 +271,30 @@ TEST_CASE("Every beam model resolves its profile down to 1e-10 of the peak", "[m
     }
 }
 
-TEST_CASE("The robin point series' tail bound covers what it leaves out", "[models]") {
+TEST_CASE("The point series on the surface factors: the tail bound covers what it leaves out",
+          "[models]") {
   // Truncated at a loose tolerance, the series' tail bound must exceed the part a much
-  // longer run adds (the bound of sphere/model_series.h, with the same assumption on the
-  // step ratio as the paper's series).
-  for (const Medium& m : {Medium{1.0, 0.01, 1.3}, Medium{0.74, 0.032, 1.3}, Medium{2.19, 0.0021, 1.5},
-                          Medium{1.0, 0.0, 2.0}}) {
-    const MediumQuantities q = derive(m);
-    for (double radius : {5.0, 50.0}) {
-      const SeriesCoefficients loose = robin_point_coefficients(q, radius, 1e-6, 1u << 22);
-      const SeriesCoefficients tight = robin_point_coefficients(q, radius, 1e-30, 1u << 22);
-      double left_out = 0;
-      for (std::size_t i = loose.c.size(); i < tight.c.size(); ++i) left_out += std::fabs(tight.c[i]);
-      INFO(to_string(m) << " R0 = " << radius);
-      CHECK(loose.converged);
-      CHECK(loose.tail_bound <= 1e-6);
-      CHECK(left_out <= loose.tail_bound);
-      CHECK(left_out > 1e-3 * loose.tail_bound);  // and the bound is not absurdly loose
+  // longer run adds (the bounds of sphere/model_series.h, with the same assumption on the
+  // step ratio as the paper's series): the robin boundary, and the extrapolated one with
+  // the flux-and-fluence exitance (issue #21).
+  for (const auto& [boundary, exitance] :
+       {std::pair{BoundaryModel::robin, Exitance::flux},
+        std::pair{BoundaryModel::extrapolated, Exitance::flux_fluence}}) {
+    for (const Medium& m : {Medium{1.0, 0.01, 1.3}, Medium{0.74, 0.032, 1.3},
+                            Medium{2.19, 0.0021, 1.5}, Medium{1.0, 0.0, 2.0}}) {
+      const MediumQuantities q = derive(m, DiffusionCoefficient::classical, exitance);
+      for (double radius : {5.0, 50.0}) {
+        const SeriesCoefficients loose = point_surface_coefficients(q, radius, boundary, 1e-6, 1u << 22);
+        const SeriesCoefficients tight = point_surface_coefficients(q, radius, boundary, 1e-30, 1u << 22);
+        double left_out = 0;
+        for (std::size_t i = loose.c.size(); i < tight.c.size(); ++i) left_out += std::fabs(tight.c[i]);
+        INFO(boundary_name(boundary) << " " << exitance_name(exitance) << " " << to_string(m)
+                                     << " R0 = " << radius);
+        CHECK(loose.converged);
+        CHECK(loose.tail_bound <= 1e-6);
+        CHECK(left_out <= loose.tail_bound);
+        CHECK(left_out > 1e-3 * loose.tail_bound);  // and the bound is not absurdly loose
+      }
     }
   }
 }
@@ -335,7 +342,10 @@ TEST_CASE("Under the distant light every model conserves energy and has its flat
   // The flat surface: the models' closed forms (total flux out per unit strength times the
   // entering power), against a large sphere at the lit pole, where curvature is ~z0/R0.
   const Medium absorbing{1.0, 0.01, 1.3};
-  for (const SphereModel& model : {SphereModel{}, kPointRobin}) {
+  SphereModel point_ff, beam_ff;
+  point_ff.exitance = beam_ff.exitance = Exitance::flux_fluence;
+  beam_ff.source = SourceModel::beam;
+  for (const SphereModel& model : {SphereModel{}, kPointRobin, point_ff, beam_ff}) {
     LitOptions o;
     o.model = model;
     const LitProfile flat = lit_profile(absorbing, INFINITY, {0.0, 40.0}, o);
