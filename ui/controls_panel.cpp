@@ -139,6 +139,13 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("classical: D = 1/(3 sigma_t') (the paper)\n"
                       "grosjean: D = (2 sigma_a + sigma_s')/(3 sigma_t'^2), as photon beam diffusion");
+  int exitance = static_cast<int>(p.model.exitance);
+  if (ImGui::Combo("Exitance (exact)", &exitance, "flux\0flux-fluence\0"))
+    p.model.exitance = static_cast<Exitance>(exitance);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("flux: J = -D dPhi/dn (the paper)\n"
+                      "flux-fluence: (1-2C1)/4 Phi + (1-3C2)/2 J with A from the same\n"
+                      "Fresnel moments, as photon beam diffusion");
   ImGui::Checkbox("Single scattering (exact)", &p.model.single_scattering);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("Add the once-scattered light in the sphere's exact geometry\n"

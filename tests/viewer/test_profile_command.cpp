@@ -14,6 +14,7 @@
 #include "lighting/distant_light.h"
 #include "sphere_profile.h"
 #include "sphere/single_scattering.h"
+#include "optics/fresnel.h"
 #include "parameter_error.h"
 #include "tolerances.h"
 
@@ -521,4 +522,17 @@ TEST_CASE("the diffusion option grosjean names itself and reaches the exact colu
   CHECK(column(b, 1) == p.exact);
   for (std::size_t i = 0; i < 3; ++i) CHECK(column(b, 1)[i] != column(a, 1)[i]);
   require_refusal(with(args, {"--diffusion", "fick"}), "--diffusion: 'fick' is not one of classical, grosjean");
+  // --exitance flux-fluence: named in the model line, A from the Fresnel moments in the
+  // derived line, the column the core's.
+  const Run ff = run_profile(with(args, {"--exitance", "flux-fluence", "--source", "beam"}));
+  INFO(ff.err);
+  REQUIRE(ff.status == 0);
+  CHECK_THAT(model_line(ff.out), Catch::StartsWith("# model: beam/extrapolated/ff ("));
+  const double c1 = internal_fresnel_moment(1.3, 1), c2 = internal_fresnel_moment(1.3, 2);
+  CHECK_THAT(ff.out, Catch::Contains("A=" + format_number((1 + 3 * c2) / (1 - 2 * c1))));
+  ProfileOptions fo;
+  fo.model.source = SourceModel::beam;
+  fo.model.exitance = Exitance::flux_fluence;
+  CHECK(column(parse(ff.out), 1) == sphere_profile({1, 0.5, 1.3}, 10, {0.5, 2, 6}, fo).exact);
+  require_refusal(with(args, {"--exitance", "radiance"}), "--exitance: 'radiance' is not one of flux, flux-fluence");
 }

@@ -47,6 +47,8 @@ std::string figure_command(const ui::ExplorerParams& p, const std::string& prefi
          boundary_name(p.model.boundary);
   if (p.model.diffusion != DiffusionCoefficient::classical)
     c += std::string(" --diffusion ") + diffusion_name(p.model.diffusion);
+  if (p.model.exitance != Exitance::flux)
+    c += std::string(" --exitance ") + exitance_name(p.model.exitance);
   if (p.model.single_scattering) c += " --single-scattering";
   if (p.log_distance) c += " --log-distance";
   if (p.show_planar) c += " --planar";

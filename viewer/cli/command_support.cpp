@@ -92,6 +92,12 @@ SphereModel resolve_model(const Arguments& a) {
     else if (*name != "classical")
       throw UsageError("--diffusion: '" + *name + "' is not one of classical, grosjean");
   }
+  if (const auto name = a.text("exitance")) {
+    if (*name == "flux-fluence")
+      m.exitance = Exitance::flux_fluence;
+    else if (*name != "flux")
+      throw UsageError("--exitance: '" + *name + "' is not one of flux, flux-fluence");
+  }
   return m;
 }
 

@@ -20,7 +20,7 @@ SYNOPSIS
                      (--angles a1,a2,... | --samples N)
                      [--material NAME --channel r|g|b] [--tolerance T]
                      [--source point|beam] [--boundary extrapolated|robin]
-                     [--diffusion classical|grosjean]
+                     [--diffusion classical|grosjean] [--exitance flux|flux-fluence]
                      [--models pbd,burley,directional-dipole|all]
                      [--pbd-depth converged|pbrt]
                      [--backend cpu|opencl] [--precision double|float] [--device N]
@@ -64,7 +64,8 @@ OPTIONS
     --boundary B       the exact column's boundary, extrapolated (default) or robin, as
                        for `profile`
     --diffusion D      the exact column's diffusion coefficient, classical (default) or
-                       grosjean, as for `profile`. (--single-scattering, a term of
+                       grosjean, and --exitance X, flux (default) or flux-fluence, as for
+                       `profile`. (--single-scattering, a term of
                        `profile`, is not computed under the distant light yet: refused)
     --models LIST      renderer models to add as columns, as for `profile`: each planar
                        model's exitance per unit power entering, integrated over the lit
@@ -187,7 +188,7 @@ const std::vector<std::string>& lit_options() {
   static const std::vector<std::string> options = {
       "sigma-s", "sigma-a", "eta",       "radius", "angles",   "samples",
       "material", "channel", "backend", "precision", "device", "tolerance",
-      "source",   "boundary", "models",    "pbd-depth", "g",      "diffusion"};
+      "source",   "boundary", "models",    "pbd-depth", "g",      "diffusion", "exitance"};
   return options;
 }
 

@@ -29,6 +29,7 @@ SYNOPSIS
                     [--seed K] [--batches B] [--backend cpu|opencl] [--device N]
                     [--source point|beam] [--boundary extrapolated|robin]
                     [--single-scattering] [--diffusion classical|grosjean]
+                    [--exitance flux|flux-fluence]
                     [--models pbd,burley,directional-dipole|all]
     sss-explorer mc ... --light directional (--angles a1,a2,... | --samples N)
                     [--ring-width W]
@@ -58,8 +59,8 @@ DESCRIPTION
     W = --ring-width, default 2 degrees. Rings overlap when W exceeds their spacing:
     an exit then counts in each.
 
-    --source point|beam, --boundary extrapolated|robin, --single-scattering and
-    --diffusion classical|grosjean choose
+    --source point|beam, --boundary extrapolated|robin, --single-scattering,
+    --diffusion classical|grosjean and --exitance flux|flux-fluence choose
     the exact sphere solution in the `model` column, as for `profile`. The default, point/extrapolated,
     is the paper's: then `model` equals `exact`. --models adds the renderer models'
     columns (see `sss-explorer profile --help`), as the Monte Carlo measures them like
@@ -138,7 +139,7 @@ const std::vector<std::string>& mc_options() {
   static const std::vector<std::string> options = {
       "sigma-s", "sigma-a", "radius",     "eta",  "g",       "photons", "light",
       "distances", "samples", "max-distance", "angles", "ring-width", "seed", "batches",
-      "backend", "device",  "source",     "boundary", "models",  "diffusion"};
+      "backend", "device",  "source",     "boundary", "models",  "diffusion", "exitance"};
   return options;
 }
 

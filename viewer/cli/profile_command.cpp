@@ -25,6 +25,7 @@ SYNOPSIS
                          [--material NAME --channel r|g|b] [--tolerance T]
                          [--source point|beam] [--boundary extrapolated|robin]
                          [--single-scattering] [--diffusion classical|grosjean]
+                         [--exitance flux|flux-fluence]
                          [--models pbd,burley,directional-dipole|all]
                          [--backend cpu|opencl] [--precision double|float]
                          [--device N]
@@ -74,6 +75,12 @@ OPTIONS
                        sigma_s')/(3 sigma_t'^2), as photon beam diffusion [HCJ13]);
                        sigma_tr = sqrt(sigma_a/D) and zb = 2AD follow it. The dipole
                        columns keep the classical D
+    --exitance X       the exact column's exitance: flux (default, the paper's: J =
+                       -D dPhi/dr; robin Phi/(2A)) or flux-fluence ([HCJ13], pbrt-v4's cPhi
+                       and cE: (1 - 2 C1)/4 Phi + (1 - 3 C2)/2 J at R0, C1 and C2 the
+                       moments of the internal Fresnel reflectance, and the boundary's A =
+                       (1 + 3 C2)/(1 - 2 C1) from the same moments instead of [JMLH01]'s Fdr
+                       fit; on the robin boundary that exitance is Phi/(2A) itself)
     --models LIST      renderer models to add as columns, comma-separated: pbd (photon
                        beam diffusion as pbrt-v4: columns pbd, multiple + single
                        scattering, and pbd_multiple), burley (Christensen-Burley
@@ -217,7 +224,7 @@ const std::vector<std::string>& profile_options() {
   static const std::vector<std::string> options = {
       "sigma-s",  "sigma-a", "eta",     "radius",    "distances", "samples", "max-distance",
       "material", "channel", "backend", "precision", "device",    "tolerance",
-      "source",   "boundary", "models",  "g",          "diffusion"};
+      "source",   "boundary", "models",  "g",          "diffusion", "exitance"};
   return options;
 }
 

@@ -237,6 +237,7 @@ SYNOPSIS
                         [--precision double|float] [--device N]
                         [--source point|beam] [--boundary extrapolated|robin]
                         [--g G] [--diffusion classical|grosjean] [--single-scattering]
+                        [--exitance flux|flux-fluence]
                         [--width W --height H] --out PREFIX
 
 DESCRIPTION
@@ -245,7 +246,7 @@ DESCRIPTION
     dipole, planar dipole; every parameter and unit in the header) and PREFIX.json (the
     parameters and the command that regenerates all three). The window's "Export figure"
     button writes the same three files and records this command. --source,
-    --boundary, --diffusion and --single-scattering choose the exact curve's model and
+    --boundary, --diffusion, --exitance and --single-scattering choose the exact curve's model and
     --g the anisotropy, as for `profile` (the defaults are the paper's); the window's
     choices are recorded in the command.
 )";
@@ -255,7 +256,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     const Arguments a(args,
                       {"material", "sigma-s", "sigma-a", "eta", "radius", "tolerance",
                        "exposure", "backend", "precision", "device", "out", "width", "height",
-                       "source", "boundary", "g", "diffusion"},
+                       "source", "boundary", "g", "diffusion", "exitance"},
                       {"help", "log-distance", "planar", "single-scattering"});
     if (a.has("help")) {
       out << kExportHelp;
