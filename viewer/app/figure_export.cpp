@@ -74,7 +74,7 @@ std::vector<std::string> write_figure(const ui::ExplorerParams& p, const Compute
     c << "# channel " << (p.rgb ? names[ch] : "mono") << ": sigma_s="
       << format_number(p.sigma_s_per_mm[ch]) << " mm^-1, sigma_a="
       << format_number(p.sigma_a_per_mm[ch]) << " mm^-1, eta=" << format_number(p.eta)
-      << ", albedo=" << format_number(pr.quantities.albedo) << ", terms=" << pr.terms
+      << (p.g != 0 ? ", g=" + format_number(p.g) : std::string()) << ", albedo=" << format_number(pr.quantities.albedo) << ", terms=" << pr.terms
       << ", summed on " << pr.summed_on << "\n";
   }
   c << "# radius=" << (p.half_space ? std::string("inf") : format_number(p.radius_mm))
