@@ -1,5 +1,8 @@
 #include "controls_panel.h"
 
+#include <initializer_list>
+#include <string>
+
 #include <imgui.h>
 
 #include "materials.h"  // the preset table (data only)
@@ -11,6 +14,18 @@ namespace {
 // overlaid on the plots, as many to a row as fit, and the combo for the sphere's right
 // half. Each change recomputes like a parameter (only the renderer columns; the rest is
 // kept).
+// A combo over one of the exact model's enums, its items the model's own names (listed
+// in the enum's order), with a tooltip.
+template <class E>
+void model_combo(const char* label, E& value, std::initializer_list<E> all,
+                 const char* (*name)(E), const char* tooltip) {
+  std::string items;
+  for (E e : all) items += std::string(name(e)) + '\0';
+  int index = static_cast<int>(value);
+  if (ImGui::Combo(label, &index, items.c_str())) value = static_cast<E>(index);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tooltip);
+}
+
 void draw_renderer_models(ExplorerParams& p) {
   ImGui::AlignTextToFramePadding();
   ImGui::TextUnformatted("Renderer models");
@@ -122,30 +137,23 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Half-space: the planar dipole is exact");
 
   // The exact side's model (sphere/sphere_model.h): a change recomputes like a parameter.
-  int source = static_cast<int>(p.model.source), boundary = static_cast<int>(p.model.boundary);
-  if (ImGui::Combo("Source (exact)", &source, "point\0beam\0"))
-    p.model.source = static_cast<SourceModel>(source);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("point: one source at z0 under the entry point (the paper)\n"
-                      "beam: sources along the refracted ray");
-  if (ImGui::Combo("Boundary (exact)", &boundary, "extrapolated\0robin\0"))
-    p.model.boundary = static_cast<BoundaryModel>(boundary);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("extrapolated: fluence 0 on R0 + zb (the paper)\n"
-                      "robin: partial-current condition on R0");
-  int diffusion = static_cast<int>(p.model.diffusion);
-  if (ImGui::Combo("Diffusion (exact)", &diffusion, "classical\0grosjean\0"))
-    p.model.diffusion = static_cast<DiffusionCoefficient>(diffusion);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("classical: D = 1/(3 sigma_t') (the paper)\n"
-                      "grosjean: D = (2 sigma_a + sigma_s')/(3 sigma_t'^2), as photon beam diffusion");
-  int exitance = static_cast<int>(p.model.exitance);
-  if (ImGui::Combo("Exitance (exact)", &exitance, "flux\0flux-fluence\0"))
-    p.model.exitance = static_cast<Exitance>(exitance);
-  if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("flux: J = -D dPhi/dn (the paper)\n"
-                      "flux-fluence: (1-2C1)/4 Phi + (1-3C2)/2 J with A from the same\n"
-                      "Fresnel moments, as photon beam diffusion");
+  model_combo("Source (exact)", p.model.source, {SourceModel::point, SourceModel::beam},
+              source_name,
+              "point: one source at z0 under the entry point (the paper)\n"
+              "beam: sources along the refracted ray");
+  model_combo("Boundary (exact)", p.model.boundary,
+              {BoundaryModel::extrapolated, BoundaryModel::robin}, boundary_name,
+              "extrapolated: fluence 0 on R0 + zb (the paper)\n"
+              "robin: partial-current condition on R0");
+  model_combo("Diffusion (exact)", p.model.diffusion,
+              {DiffusionCoefficient::classical, DiffusionCoefficient::grosjean}, diffusion_name,
+              "classical: D = 1/(3 sigma_t') (the paper)\n"
+              "grosjean: D = (2 sigma_a + sigma_s')/(3 sigma_t'^2), as photon beam diffusion");
+  model_combo("Exitance (exact)", p.model.exitance, {Exitance::flux, Exitance::flux_fluence},
+              exitance_name,
+              "flux: J = -D dPhi/dn (the paper)\n"
+              "flux-fluence: (1-2C1)/4 Phi + (1-3C2)/2 J with A from the same\n"
+              "Fresnel moments, as photon beam diffusion");
   ImGui::Checkbox("Single scattering (exact)", &p.model.single_scattering);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("Add the once-scattered light in the sphere's exact geometry\n"
