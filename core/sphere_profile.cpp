@@ -259,7 +259,7 @@ std::vector<Profile> sphere_profiles(const std::vector<Medium>& channels, double
     // The beam's sources touch the surface at entry (and at the far pole), and single
     // scattering happens along the beam: the profile diverges there, so s = 0 and s = πR0
     // are refused.
-    const char* what = options.model.source == SourceModel::beam ? "the beam source" : "single scattering";
+    const char* what = diverging_term(options.model);
     for (double s : distances_mm)
       if (!(s > 0 && s < max_distance))
         throw ParameterError("distance", s,

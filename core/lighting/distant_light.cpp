@@ -19,6 +19,7 @@
 #include "series_summer.h"
 #include "sphere_series.h"
 #include "sphere/model_series.h"
+#include "sphere/planar_models.h"
 #include "lighting/entering_moments.h"
 #include "lighting/kernel_coefficients.h"
 #include "lighting/lit_beam.h"
@@ -241,8 +242,7 @@ double half_space_total(const MediumQuantities& q) {
   const double k = q.sigma_tr_per_mm, zv = q.z0_mm + 2 * q.zb_mm;
   const double flux = 0.5 * (std::exp(-k * q.z0_mm) + std::exp(-k * zv));
   if (q.c_phi == 0) return flux;
-  const double spread = k > 0 ? -std::expm1(-2 * k * q.zb_mm) / (2 * k) : q.zb_mm;
-  return q.c_e * flux + q.c_phi * std::exp(-k * q.z0_mm) * spread / q.diffusion_mm;
+  return q.c_e * flux + q.c_phi * std::exp(-k * q.z0_mm) * planar_image_pair_fluence(q);
 }
 
 void require_not_cancelled(const std::atomic<bool>* cancel) {

@@ -10,6 +10,7 @@
 #include "numerics/parallel_for.h"
 #include "numerics/quadrature.h"
 #include "sphere/model_series.h"
+#include "sphere/planar_models.h"
 #include "sphere_recurrences.h"
 
 namespace sss {
@@ -604,9 +605,8 @@ double flat_beam_exitance(const MediumQuantities& q, double eta, BoundaryModel b
                      : st / ((st + k * cos_t) * (1 + k * zb));
   if (boundary == BoundaryModel::extrapolated && q.c_phi != 0) {
     // The flux-and-fluence exitance: c_e times the flux plus c_phi ∫Φ dA, the fluence of
-    // each source at depth z = t cos θt and its image, (e^{−kz} − e^{−k(z + 2zb)})/(2Dk).
-    const double spread = k > 0 ? -std::expm1(-2 * k * zb) / (2 * k) : zb;
-    total = q.c_e * total + q.c_phi * st * spread / (q.diffusion_mm * (st + k * cos_t));
+    // each source at depth z = t cos θt and its image, weighted by σt' e^{−σt' t − kz}.
+    total = q.c_e * total + q.c_phi * st / (st + k * cos_t) * planar_image_pair_fluence(q);
   }
   return h * q.albedo * total;
 }

@@ -45,6 +45,11 @@ double one_minus_exp_over(double x) { return x == 0 ? 1.0 : -std::expm1(-x) / x;
 
 }  // namespace
 
+double planar_image_pair_fluence(const MediumQuantities& q) {
+  const double k = q.sigma_tr_per_mm, zb = q.zb_mm;
+  return (k > 0 ? -std::expm1(-2 * k * zb) / (2 * k) : zb) / q.diffusion_mm;
+}
+
 FreeTermValue planar_model(const MediumQuantities& q, const SphereModel& model, double rho,
                            double rel_tol) {
   const double k = q.sigma_tr_per_mm, z0 = q.z0_mm, zb = q.zb_mm, st = q.sigma_t_per_mm;

@@ -17,6 +17,11 @@
 
 namespace sss {
 
+// ∫Φ dA over the plane of a unit source at depth z and its image at −(z + 2zb) (the
+// extrapolated boundary's fluence), over e^{−kz}: (1 − e^{−2k zb})/(2Dk), zb/D at k = 0.
+// The flux-and-fluence exitance's total on the flat surface (issue #21).
+double planar_image_pair_fluence(const MediumQuantities& q);
+
 FreeTermValue planar_model(const MediumQuantities& q, const SphereModel& model, double rho_mm,
                            double rel_tol);
 

@@ -54,6 +54,10 @@ bool diverges_at_ends(const SphereModel& m) {
   return m.source == SourceModel::beam || m.single_scattering;
 }
 
+const char* diverging_term(const SphereModel& m) {
+  return m.source == SourceModel::beam ? "the beam source" : "single scattering";
+}
+
 std::vector<SphereModel> all_sphere_models() {
   return {{SourceModel::point, BoundaryModel::extrapolated},
           {SourceModel::point, BoundaryModel::robin},

@@ -59,6 +59,8 @@ MediumQuantities model_quantities(const Medium& medium, const SphereModel& m);
 // Whether the pencil profile diverges where the beam enters and leaves, s = 0 and s = πR0
 // (the beam of sources, single scattering): distances there are refused.
 bool diverges_at_ends(const SphereModel& m);
+// What diverges there, for messages: "the beam source" or "single scattering".
+const char* diverging_term(const SphereModel& m);
 
 // The four source × boundary combinations (no single scattering), the paper's first.
 std::vector<SphereModel> all_sphere_models();

@@ -171,8 +171,7 @@ ResolvedProfile resolve(const Arguments& a) {
     if (diverges && !(*d > 0 && *d < limit))
       throw ParameterError("max-distance", *d,
                            "(0, " + format_number(limit) + " mm) for " +
-                               (r.options.model.source == SourceModel::beam ? "the beam source"
-                                                                            : "single scattering"),
+                               diverging_term(r.options.model),
                            "mm");
     if (!(*d > 0 && *d <= limit))
       throw ParameterError("max-distance", *d, "(0, " + format_number(limit) + " mm]", "mm");
