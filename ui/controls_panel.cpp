@@ -1,6 +1,7 @@
 #include "controls_panel.h"
 
 #include <initializer_list>
+#include <optional>
 #include <string>
 
 #include <imgui.h>
@@ -137,6 +138,18 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Half-space: the planar dipole is exact");
 
   // The exact side's model (sphere/sphere_model.h): a change recomputes like a parameter.
+  // The named models first; "custom" is any other combination of the combos below.
+  const std::optional<ModelPreset> preset = preset_of(p.model);
+  int preset_item = preset ? static_cast<int>(*preset) : 2;
+  if (ImGui::Combo("Model", &preset_item,
+                   "paper (point/extrapolated)\0best (beam/robin)\0custom\0") &&
+      preset_item < 2)
+    p.model = preset_model(static_cast<ModelPreset>(preset_item));
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("paper: the paper's point source and extrapolated boundary\n"
+                      "best: the combination closest to photon transport on the README's\n"
+                      "scoreboards (6.4 %% mean under the pencil beam, 2.9 %% under the light)\n"
+                      "custom: set by the combos below");
   model_combo("Source (exact)", p.model.source, {SourceModel::point, SourceModel::beam},
               source_name,
               "point: one source at z0 under the entry point (the paper)\n"

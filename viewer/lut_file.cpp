@@ -176,6 +176,9 @@ bool write_lut_csv(const std::string& path, const PreintegratedLut& lut,
       << curvature_sampling(lut) << "; radius_mm = 1/curvature\n";
   csv << "# rows: row 0 first, n_dot_l increasing within a row; tolerance="
       << number(lut.spec.tolerance) << "\n";
+  if (lut.below_error > 0)
+    csv << "# below error: " << lut.below_error << " cells not above their error estimate (at most "
+        << number(lut.max_error()) << ") are written as 0\n";
   csv << "n_dot_l,radius_mm";
   for (std::size_t c = 0; c < lut.channels.size(); ++c)
     csv << ',' << (lut.channels.size() == 3 ? std::string(1, "rgb"[c]) : "c" + std::to_string(c));
@@ -196,8 +199,7 @@ bool write_lut_json(const std::string& path, const std::string& table_path, LutF
                     const PreintegratedLut& lut, const LutFileInfo& info, std::string* error) {
   auto list = [&](double Medium::*field) { return "[" + channel_list(lut.channels, field) + "]"; };
   const LutSpec& s = lut.spec;
-  double max_error = 0;
-  for (double e : lut.error) max_error = std::max(max_error, e);
+  const double max_error = lut.max_error();
   std::ostringstream j;
   j << "{\n  \"command\": " << json_string(info.command) << ",\n"
     << "  \"table\": " << json_string(table_path) << ",\n"
@@ -241,8 +243,9 @@ bool write_lut_json(const std::string& path, const std::string& table_path, LutF
          "png_scale, 0, 1) * 65535), value = code / 65535 * png_scale\",\n";
   if (format == LutFormat::exr)
     j << "  \"exr_encoding\": \"32-bit float RGB, linear, the values as float\",\n";
-  if (s.model == LutModel::exact)
-    j << "  \"exact_below_error_cells\": " << lut.below_error << ",\n";
+  if (s.model == LutModel::exact || s.model == LutModel::best)
+    j << "  \"exact_below_error_cells\": " << lut.below_error
+      << ",\n  \"below_error_cells_written_as\": 0,\n";
   if (s.model != LutModel::dipole)
     j << "  \"max_error_estimate\": " << number(max_error) << ",\n";
   if (!lut.summed_on.empty()) j << "  \"series_summed_on\": " << json_string(lut.summed_on) << ",\n";

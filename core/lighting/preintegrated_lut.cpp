@@ -60,17 +60,18 @@ const char* lut_model_name(LutModel model) {
     case LutModel::exact: return "exact";
     case LutModel::dipole: return "dipole";
     case LutModel::penner: return "penner";
+    case LutModel::best: return "best";
   }
   return "?";
 }
 
 std::optional<LutModel> parse_lut_model(const std::string& name) {
-  for (LutModel m : {LutModel::exact, LutModel::dipole, LutModel::penner})
+  for (LutModel m : {LutModel::exact, LutModel::dipole, LutModel::penner, LutModel::best})
     if (name == lut_model_name(m)) return m;
   return std::nullopt;
 }
 
-const char* lut_model_names() { return "exact, dipole, penner"; }
+const char* lut_model_names() { return "exact, dipole, penner, best"; }
 
 std::string lut_normalisation(LutModel model) {
   const std::string flat =
@@ -85,6 +86,13 @@ std::string lut_normalisation(LutModel model) {
       return "B/E0 = alpha' R0^2 Int R_dipole(theta) Ft(eta, mu_i) max(mu_i, 0) dOmega_i with "
              "the paper's dipole on the sphere (3-D distances): lit's `dipole` column at "
              "gamma = acos(N.L), the radius of the row." + flat;
+    case LutModel::best:
+      return "B/E0 = alpha' R0^2 Int R(theta) Ft(eta, mu_i) max(mu_i, 0) dOmega_i with the "
+             "exact sphere kernel of the best model, beam/robin (sources along each refracted "
+             "ray, the partial-current boundary on R0): lit's `exact` column with --source "
+             "beam --boundary robin at gamma = acos(N.L), the radius of the row. Flat limit "
+             "(R0 -> inf): Ft(eta, N.L) max(N.L, 0) x alpha' sigma_t'/((sigma_t' + k cos "
+             "theta_t)(1 + k zb)), theta_t the refracted angle.";
     case LutModel::penner:
       return "Penner & Borshukov 2011's ring integral D(theta, r) = Int q(cos(theta + x)) "
              "R(2 r sin(|x|/2)) dx / Int R(2 r sin(|x|/2)) dx over x in [-pi, pi], "
@@ -100,6 +108,12 @@ std::string lut_normalisation(LutModel model) {
 double PreintegratedLut::max_value() const {
   double m = 0;
   for (double v : value) m = std::max(m, v);
+  return m;
+}
+
+double PreintegratedLut::max_error() const {
+  double m = 0;
+  for (double e : error) m = std::max(m, e);
   return m;
 }
 
@@ -190,14 +204,19 @@ PreintegratedLut preintegrated_lut(const std::vector<Medium>& channels, const Lu
   LitOptions options;
   options.tolerance = spec.tolerance;
   options.cancel = spec.cancel;
-  const bool exact = spec.model == LutModel::exact;
+  const bool exact = spec.model == LutModel::exact || spec.model == LutModel::best;
+  if (spec.model == LutModel::best) options.model = preset_model(ModelPreset::best);
   for (std::size_t row = 0; row < spec.height; ++row) {
     const std::vector<LitProfile> p =
         lit_profiles(channels, lut.radius_mm[row], lut.angle_deg, options, summer);
     for (std::size_t c = 0; c < nc; ++c) {
       store(row, c, exact ? p[c].exact : p[c].dipole, exact ? &p[c].exact_error : nullptr);
-      if (exact)
-        for (std::size_t i = 0; i < w; ++i) lut.below_error += !p[c].significant(i);
+      if (exact)  // a value not above its error estimate is written as 0, and counted
+        for (std::size_t i = 0; i < w; ++i)
+          if (!p[c].significant(i)) {
+            lut.value[(row * w + i) * nc + c] = 0;
+            ++lut.below_error;
+          }
     }
     if (!p.empty()) lut.summed_on = p[0].summed_on;
   }

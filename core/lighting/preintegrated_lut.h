@@ -25,11 +25,13 @@ namespace sss {
 
 class SeriesSummer;
 
-enum class LutModel { exact, dipole, penner };
+// best: the exact kernel of the named best sphere model (sphere_model.h, beam/robin),
+// lit's exact column under `lit --source beam --boundary robin`.
+enum class LutModel { exact, dipole, penner, best };
 
 const char* lut_model_name(LutModel model);
 std::optional<LutModel> parse_lut_model(const std::string& name);
-const char* lut_model_names();  // "exact, dipole, penner", for messages
+const char* lut_model_names();  // "exact, dipole, penner, best", for messages
 
 // What a value of the table is, in words (for the help, the CSV and the JSON).
 std::string lut_normalisation(LutModel model);
@@ -55,13 +57,16 @@ struct PreintegratedLut {
   std::vector<double> value;             // B/E0 at [(row·W + column)·channels + channel]
   // exact: lit's exact_error; penner: the quadrature's estimate; dipole: not estimated (0).
   std::vector<double> error;
-  std::size_t below_error = 0;  // exact: cells where the value does not exceed its error
+  // exact, best: cells where the value does not exceed its error estimate, written as 0
+  // (the dark side of large spheres; for best the beam series' 1e-5 of the peak)
+  std::size_t below_error = 0;
   std::string summed_on;        // exact and dipole: where lit's series was summed
 
   double at(std::size_t row, std::size_t column, std::size_t channel) const {
     return value[(row * spec.width + column) * channels.size() + channel];
   }
   double max_value() const;
+  double max_error() const;  // the largest error estimate, 0 for dipole
 };
 
 // Throws ParameterError naming the first bad option: the media (validate), one η for all,

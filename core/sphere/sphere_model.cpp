@@ -65,4 +65,26 @@ std::vector<SphereModel> all_sphere_models() {
           {SourceModel::beam, BoundaryModel::robin}};
 }
 
+const char* preset_name(ModelPreset p) { return p == ModelPreset::paper ? "paper" : "best"; }
+
+std::optional<ModelPreset> preset_from_name(const std::string& name) {
+  for (ModelPreset p : {ModelPreset::paper, ModelPreset::best})
+    if (name == preset_name(p)) return p;
+  return std::nullopt;
+}
+
+SphereModel preset_model(ModelPreset p) {
+  if (p == ModelPreset::paper) return SphereModel{};
+  SphereModel best;
+  best.source = SourceModel::beam;
+  best.boundary = BoundaryModel::robin;
+  return best;
+}
+
+std::optional<ModelPreset> preset_of(const SphereModel& m) {
+  for (ModelPreset p : {ModelPreset::paper, ModelPreset::best})
+    if (m == preset_model(p)) return p;
+  return std::nullopt;
+}
+
 }  // namespace sss

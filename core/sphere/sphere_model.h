@@ -65,4 +65,17 @@ const char* diverging_term(const SphereModel& m);
 // The four source × boundary combinations (no single scattering), the paper's first.
 std::vector<SphereModel> all_sphere_models();
 
+// Named models (issue #21, item 4): "paper", the paper's point/extrapolated (the default),
+// and "best", the combination closest to photon transport over both of the issue's
+// scoreboards (README, bench/anisotropy_scoreboard.sh), beam/robin: 6.4 % mean under the
+// pencil beam and 2.9 % under the distant light over 27 media × g × R0, where point/robin,
+// the pencil beam's best (5.1 %), is 9.8 % under the light. Its worst rings are not within
+// the issue's 10 % (docs/model_search.md).
+enum class ModelPreset { paper, best };
+const char* preset_name(ModelPreset p);  // "paper", "best"
+std::optional<ModelPreset> preset_from_name(const std::string& name);
+SphereModel preset_model(ModelPreset p);
+// The preset a model is, if any.
+std::optional<ModelPreset> preset_of(const SphereModel& m);
+
 }  // namespace sss

@@ -189,6 +189,48 @@ TEST_CASE("lut's CSV agrees with lit at the same channel, radius and angles", "[
   CHECK(json.find("png_scale") == std::string::npos);
 }
 
+TEST_CASE("lut --model best is lit's exact column of beam/robin, dark cells 0 and counted",
+          "[cli][lut]") {
+  const std::string path = output_path("lut_best.csv");
+  // Large spheres: their dark side is far below the beam series' 1e-5 of the peak.
+  const Run r = run_cli(
+      lut_args({"--model", "best", "--min-radius", "50", "--max-radius", "1000", "--out", path}));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Csv csv = parse_csv(slurp(path));
+  REQUIRE(csv.rows.size() == 7 * 3);
+  const std::string radius = csv.rows[0][1];  // the flattest row (240 mm)
+  std::string angles;
+  for (std::size_t i = 0; i < 7; ++i) {
+    char g[40];
+    std::snprintf(g, sizeof g, "%.17g",
+                  std::min(180.0, std::acos(std::stod(csv.rows[i][0])) / (M_PI / 180)));
+    angles += (i ? "," : "") + std::string(g);
+  }
+  const Run lit = run_cli({"lit", "--material", "Skin1", "--channel", "r", "--radius", radius,
+                           "--angles", angles, "--source", "beam", "--boundary", "robin"});
+  REQUIRE(lit.status == 0);
+  const Csv lit_csv = parse_csv(lit.out);
+  REQUIRE(lit_csv.rows.size() == 7);
+  std::size_t dark = 0;
+  for (std::size_t i = 0; i < 7; ++i) {
+    const double from_lut = std::stod(csv.rows[i][2]);
+    const double from_lit = std::stod(lit_csv.rows[i][1]);
+    INFO("column " << i << " lit status " << lit_csv.rows[i].back());
+    if (lit_csv.rows[i].back() == "ok") {
+      // The beam's series per channel is the same computation alone or with g and b.
+      CHECK(std::fabs(from_lut - from_lit) <= 1e-12 * std::fabs(from_lit));
+    } else {
+      CHECK(from_lut == 0.0);  // not above its error estimate: written as 0
+      ++dark;
+    }
+  }
+  CHECK(dark > 0);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 2);
+  CHECK_THAT(r.err, Catch::Contains("are written as 0"));
+  CHECK_THAT(slurp(lut_json_path(path)), Catch::Contains("\"model\": \"best\""));
+}
+
 TEST_CASE("lut's EXR reads back as the table's values in float", "[cli][lut]") {
   const std::string path = output_path("lut_penner.exr");
   const Run r = run_cli(lut_args({"--model", "penner", "--out", path}));
@@ -259,7 +301,7 @@ TEST_CASE("lut refuses bad input with status 2 and writes nothing", "[cli][lut]"
     CHECK(!exists(path));
     CHECK(!exists(lut_json_path(path)));
   };
-  refused({}, "--model: 'gaussian' is not one of exact, dipole, penner", "gaussian");
+  refused({}, "--model: 'gaussian' is not one of exact, dipole, penner, best", "gaussian");
   refused({}, "--out: '" + path + ".tif' does not end in .exr, .png or .csv", "exact",
           path + ".tif");
   refused({"--min-radius", "50", "--max-radius", "50"},

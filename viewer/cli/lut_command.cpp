@@ -21,7 +21,7 @@ const char* const kLutHelp = R"(NAME
 
 SYNOPSIS
     sss-explorer lut (--material NAME | --sigma-s S[,S,S] --sigma-a A[,A,A]) [--eta E] [--g G]
-                     --model exact|dipole|penner --out FILE.exr|FILE.png|FILE.csv
+                     --model exact|dipole|penner|best --out FILE.exr|FILE.png|FILE.csv
                      [--width W --height H] [--min-radius R --max-radius R]
                      [--tolerance T] [--backend cpu|opencl] [--precision double|float]
                      [--device N]
@@ -38,6 +38,10 @@ DESCRIPTION
       exact   the exact sphere kernel: `sss-explorer lit`'s exact column,
               alpha' R0^2 Int R(theta) Ft(eta, mu_i) max(mu_i, 0) dOmega_i
       dipole  the paper's dipole on the sphere (3-D distances): lit's dipole column
+      best    the exact kernel of the best model, beam/robin (the one closest to photon
+              transport on the README's scoreboards): lit's exact column with
+              --source beam --boundary robin; checked against `mc --light directional`
+              by bench/lut_best_check.sh
       penner  Penner's ring integral of a planar profile, as he built it:
                 D(theta, r) = Int q(cos(theta + x)) R(2 r sin(|x|/2)) dx
                               / Int R(2 r sin(|x|/2)) dx,   x in [-pi, pi]
@@ -70,7 +74,7 @@ OPTIONS
     --g G              Henyey-Greenstein anisotropy, in [0, 0.99] (default 0); the table's
                        models are diffusion models and see only sigma_s', so G is
                        recorded in the metadata and changes no value
-    --model M          exact, dipole or penner
+    --model M          exact, dipole, penner or best
     --out FILE         FILE.exr (linear 32-bit float RGB), FILE.png (16-bit RGB, value
                        = code/65535 x png_scale, png_scale the table's maximum, given in
                        the JSON and the PNG's Comment) or FILE.csv (rows
@@ -214,6 +218,10 @@ int run_lut(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         << ", max B/E0 " << format_number(lut.max_value()) << ", " << format_number(
                std::round(info.seconds * 1000) / 1000)
         << " s)\n";
+    if (lut.below_error > 0)
+      err << "sss-explorer lut: " << lut.below_error << " of " << lut.value.size()
+          << " cells are not above their error estimate (at most "
+          << format_number(lut.max_error()) << " B/E0) and are written as 0\n";
     return 0;
   });
 }

@@ -203,7 +203,7 @@ TEST_CASE("The table's rows are lit_profiles and penner_profile, unchanged", "[l
   LutSpec spec;
   spec.width = 9;
   spec.height = 3;
-  for (LutModel model : {LutModel::exact, LutModel::dipole, LutModel::penner}) {
+  for (LutModel model : {LutModel::exact, LutModel::dipole, LutModel::penner, LutModel::best}) {
     spec.model = model;
     const PreintegratedLut lut = preintegrated_lut(rgb, spec);
     REQUIRE(lut.value.size() == 9 * 3 * 3);
@@ -218,10 +218,17 @@ TEST_CASE("The table's rows are lit_profiles and penner_profile, unchanged", "[l
       }
       // lit_profiles keeps its Funk–Hecke moments in sets of a fixed size per request, so
       // the same call gives the same numbers whatever ran before it.
-      const std::vector<LitProfile> p = lit_profiles(rgb, lut.radius_mm[j], lut.angle_deg);
+      // best is the exact column of the best model; a value not above its error is 0.
+      LitOptions options;
+      if (model == LutModel::best) options.model = preset_model(ModelPreset::best);
+      const std::vector<LitProfile> p =
+          lit_profiles(rgb, lut.radius_mm[j], lut.angle_deg, options);
       for (std::size_t c = 0; c < 3; ++c)
         for (std::size_t i = 0; i < spec.width; ++i) {
-          CHECK(lut.at(j, i, c) == (model == LutModel::dipole ? p[c].dipole[i] : p[c].exact[i]));
+          if (model == LutModel::dipole)
+            CHECK(lut.at(j, i, c) == p[c].dipole[i]);
+          else
+            CHECK(lut.at(j, i, c) == (p[c].significant(i) ? p[c].exact[i] : 0.0));
         }
     }
   }

@@ -356,3 +356,16 @@ TEST_CASE("Under the distant light every model conserves energy and has its flat
     }
   }
 }
+
+TEST_CASE("The named models: paper the default, best beam/robin, names both ways", "[models]") {
+  CHECK(preset_model(ModelPreset::paper) == SphereModel{});
+  CHECK(model_label(preset_model(ModelPreset::best)) == "beam/robin");
+  for (ModelPreset p : {ModelPreset::paper, ModelPreset::best}) {
+    CHECK(preset_from_name(preset_name(p)) == p);
+    CHECK(preset_of(preset_model(p)) == p);
+  }
+  CHECK_FALSE(preset_from_name("Best"));
+  SphereModel custom = preset_model(ModelPreset::best);
+  custom.single_scattering = true;  // any other option makes it no named model
+  CHECK_FALSE(preset_of(custom));
+}
