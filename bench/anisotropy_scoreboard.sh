@@ -5,7 +5,8 @@
 # error is below 5 %. Media: the paper's, Skin1 red, Marble red; g = 0, 0.8, 0.9 (sigma_s'
 # kept); R0 = 5, 10, 20 mm.
 #   bench/anisotropy_scoreboard.sh [BINARY] [PHOTONS] [README]
-# Prints a markdown table: case, then mean / worst |model/MC - 1| in percent per model; with
+# Prints a markdown table: case, then mean / worst |model/MC - 1| in percent per model and
+# the model of the lowest mean (per row, and over all cases on the last row); with
 # README, also writes it between that file's <!-- anisotropy-scoreboard:begin/end --> markers.
 # LIGHT=directional: the distant light instead, rings of 4° every 5° of gamma up to 120°
 # (the goal's range), the combinations without single scattering (not computed under the
@@ -27,6 +28,7 @@ fi
 media=("paper 1 0.01 1.3" "Skin1-r 0.74 0.032 1.3" "Marble-r 2.19 0.0021 1.5")
 header="| medium | g | R0 (mm) | rings |"; rule="|---|---:|---:|---:|"
 for l in "${labels[@]}"; do header+=" $l |"; rule+="---:|"; done
+header+=" lowest mean |"; rule+="---|"
 echo "$header"; echo "$rule"
 declare -A total_mean total_worst; cases=0
 for m in "${media[@]}"; do
@@ -34,7 +36,7 @@ for m in "${media[@]}"; do
   start=$(awk -v s="$ss" -v a="$sa" 'BEGIN {print 1 / (s + a)}')
   for g in 0 0.8 0.9; do
     for r in 5 10 20; do
-      row="| $name | $g | $r |"; rings=""
+      row="| $name | $g | $r |"; rings=""; win=""; win_mean=1e9
       for i in "${!models[@]}"; do
         if [ "$light" = directional ]; then
           rings_opts=(--light directional --angles "$(seq -s, 0 5 120)" --ring-width 4); from=0
@@ -47,19 +49,22 @@ for m in "${media[@]}"; do
               q = $6 / $2; d = q > 1 ? q - 1 : 1 - q; sum += d; n++; if (d > w) w = d }
             END { printf "%.1f %.1f %d\n", 100 * sum / n, 100 * w, n }')
         rings=$n; row+=" $mean / $worst |"
+        if awk -v a="$mean" -v b="$win_mean" 'BEGIN {exit !(a < b)}'; then win=${labels[$i]} win_mean=$mean; fi
         total_mean[$i]=$(awk -v a="${total_mean[$i]:-0}" -v b="$mean" 'BEGIN {print a + b}')
         total_worst[$i]=$(awk -v a="${total_worst[$i]:-0}" -v b="$worst" 'BEGIN {print (b > a) ? b : a}')
       done
       cases=$((cases + 1))
-      echo "${row/| $r |/| $r | $rings |}"
+      echo "${row/| $r |/| $r | $rings |} $win |"
     done
   done
 done
-row="| **all $cases cases** | | | |"
+row="| **all $cases cases** | | | |"; win=""; win_mean=1e9
 for i in "${!models[@]}"; do
-  row+=" **$(awk -v a="${total_mean[$i]}" -v n=$cases 'BEGIN {printf "%.1f", a / n}') / ${total_worst[$i]}** |"
+  mean=$(awk -v a="${total_mean[$i]}" -v n=$cases 'BEGIN {printf "%.1f", a / n}')
+  row+=" **$mean / ${total_worst[$i]}** |"
+  if awk -v a="$mean" -v b="$win_mean" 'BEGIN {exit !(a < b)}'; then win=${labels[$i]} win_mean=$mean; fi
 done
-echo "$row"
+echo "$row **$win** |"
 }
 out=$(table)
 echo "$out"

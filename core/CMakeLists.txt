@@ -22,6 +22,9 @@ add_library(sss_core STATIC
   lighting/penner.cpp
   lighting/preintegrated_lut.cpp
   lighting/lit_beam.cpp
+  lighting/spherical_harmonics.cpp
+  lighting/environment.cpp
+  lighting/environment_response.cpp
   sphere/sphere_model.cpp
   sphere/model_series.cpp
   sphere/planar_models.cpp

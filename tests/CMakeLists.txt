@@ -22,6 +22,7 @@ add_executable(sss-tests
   core/lighting/test_distant_light.cpp
   core/lighting/test_lit_pipeline.cpp
   core/lighting/test_penner_lut.cpp
+  core/lighting/test_environment.cpp
   core/renderer/test_photon_beam_diffusion.cpp
   core/renderer/test_normalized_diffusion.cpp
   core/renderer/test_directional_dipole.cpp
@@ -30,6 +31,7 @@ add_executable(sss-tests
   viewer/test_csv_number.cpp
   viewer/test_renderer_columns.cpp
   viewer/test_lut_command.cpp
+  viewer/test_env_command.cpp
   viewer/test_render.cpp
   viewer/test_explorer_ui.cpp
   viewer/test_bench_command.cpp

@@ -11,7 +11,7 @@ find_package(tinyexr CONFIG REQUIRED)  # Debian libtinyexr-dev: the LUT as OpenE
 find_package(PNG REQUIRED)             # libpng: the LUT as 16-bit PNG
 
 # Files the non-rendering commands write: PNG (stb), the LUT as EXR and 16-bit PNG.
-add_library(sss_files STATIC png_file.cpp lut_file.cpp text_quoting.cpp)
+add_library(sss_files STATIC png_file.cpp lut_file.cpp text_quoting.cpp environment_file.cpp)
 target_include_directories(sss_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sss_files PUBLIC sss_core PkgConfig::STB tinyexr::tinyexr PNG::PNG)
 
@@ -57,6 +57,7 @@ add_library(sss_cli STATIC
   cli/mc_command.cpp
   cli/lit_command.cpp
   cli/lut_command.cpp
+  cli/env_command.cpp
 )
 target_include_directories(sss_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sss_cli PUBLIC sss_core sss_kernels sss_files ${CMAKE_DL_LIBS})

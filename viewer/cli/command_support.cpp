@@ -14,16 +14,12 @@
 
 namespace sss::cli {
 
-namespace {
-
 int channel_index(const std::string& c) {
   if (c == "r" || c == "R") return 0;
   if (c == "g" || c == "G") return 1;
   if (c == "b" || c == "B") return 2;
   throw UsageError("--channel: '" + c + "' is not one of r, g, b");
 }
-
-}  // namespace
 
 ResolvedMedium resolve_medium(const Arguments& a) {
   ResolvedMedium r;

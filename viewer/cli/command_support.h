@@ -25,6 +25,8 @@ struct ResolvedMedium {
   double radius_mm = 0;
 };
 ResolvedMedium resolve_medium(const Arguments& a);
+// --channel r|g|b (either case) as 0, 1, 2; UsageError otherwise.
+int channel_index(const std::string& channel);
 
 // --backend cpu|opencl, --precision double|float, --device N, checked against each other.
 struct ResolvedBackend {

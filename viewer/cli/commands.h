@@ -40,6 +40,7 @@ int run_figure(const std::vector<std::string>& args, std::ostream& out, std::ost
 int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_lit(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_lut(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int run_env(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_devices(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 extern const char* const kProfileHelp;
@@ -53,5 +54,6 @@ extern const char* const kFigureHelp;
 extern const char* const kMcHelp;
 extern const char* const kLitHelp;
 extern const char* const kLutHelp;
+extern const char* const kEnvHelp;
 
 }  // namespace sss::cli
