@@ -15,6 +15,7 @@ add_library(sss_core STATIC
   naive_series.cpp
   curvature_study.cpp
   monte_carlo.cpp
+  monte_carlo_environment.cpp
   numerics/quadrature.cpp
   lighting/distant_light.cpp
   lighting/entering_moments.cpp

@@ -12,7 +12,7 @@
 #include "command_support.h"
 #include "command_tables.h"
 #include "commands.h"
-#include "environment_file.h"
+#include "environment_options.h"
 #include "lighting/distant_light.h"
 #include "lighting/environment_response.h"
 #include "materials.h"
@@ -160,46 +160,11 @@ ResolvedEnv resolve(const Arguments& a) {
   if (r.options.model.single_scattering)
     throw UsageError("--single-scattering: not computed under a distant light yet (issue #21)");
   r.renderer = resolve_renderer_columns(a);
-  long long order = 24;
-  if (const auto l = a.integer("sh-order")) {
-    if (*l < 0 || *l > 64) throw ParameterError("sh-order", static_cast<double>(*l), "[0, 64]", "");
-    order = *l;
-  }
-  const auto spec = a.text("env");
-  if (!spec || spec->empty()) throw UsageError(std::string("missing --env SPEC (") + environment_spec_help() + ")");
-  r.spec = *spec;
-  if (const auto rot = a.number("env-rotation")) {
-    require_in_range("env-rotation", *rot, -360.0, 360.0, "deg");
-    r.rotation_deg = *rot;
-  }
-  try {
-    r.environment = load_environment(*spec, static_cast<int>(order));
-  } catch (const EnvironmentError& e) {
-    throw UsageError(e.what());
-  }
-  if (r.rotation_deg != 0) rotate_environment(r.environment, r.rotation_deg);
+  const ResolvedEnvironment e = resolve_environment(a);
+  r.environment = e.environment;
+  r.spec = e.spec;
+  r.rotation_deg = e.rotation_deg;
   return r;
-}
-
-// lit's columns (and the renderer models') of one medium as a zonal response.
-ZonalColumnsFn lit_columns(const Medium& medium, double radius_mm, const LitOptions& options,
-                           const std::vector<RendererColumn>& renderer) {
-  return [=](const std::vector<double>& angles) {
-    const LitProfile p = lit_profiles({medium}, radius_mm, angles, options).front();
-    ZonalColumns z;
-    const std::vector<double> none(angles.size(), 0.0);
-    z.names = {"exact", "dipole", "local"};
-    z.values = {p.exact, p.dipole, p.local};
-    z.errors = {p.exact_error, none, none};
-    LitColumnOptions lo;
-    lo.tolerance = std::max(options.tolerance, 1e-6);
-    for (NamedColumn& c : renderer_lit_columns(medium, radius_mm, angles, renderer, lo)) {
-      z.names.push_back(c.name);
-      z.values.push_back(std::move(c.values));
-      z.errors.push_back(none);
-    }
-    return z;
-  };
 }
 
 std::string csv_number(double v) {
@@ -287,7 +252,7 @@ int run_env(const std::vector<std::string>& args, std::ostream& out, std::ostrea
         continue;
       }
       maps.push_back(environment_map(r.environment, c,
-                                     lit_columns(r.rgb[c], r.radius_mm, r.options, r.renderer),
+                                     lit_zonal_columns(r.rgb[c], r.radius_mm, r.options, r.renderer),
                                      r.width, r.height));
     }
     const EnvironmentMap& shown = maps[r.channel];

@@ -139,9 +139,16 @@ const std::vector<std::string>& mc_options() {
   static const std::vector<std::string> options = {
       "sigma-s", "sigma-a", "radius",     "eta",  "g",       "photons", "light",
       "distances", "samples", "max-distance", "angles", "ring-width", "seed", "batches",
-      "backend", "device",  "source",     "boundary", "models",  "diffusion", "exitance"};
+      "backend", "device",  "source",     "boundary", "models",  "diffusion", "exitance",
+      "env",     "env-rotation", "sh-order", "width", "height", "channel"};
   return options;
 }
+
+// --light environment (mc_environment.cpp), with the walk's options parsed here.
+CommandTable mc_environment_table(const std::vector<std::string>& args, const Arguments& a,
+                                  const TableContext& context, const McOptions& walk,
+                                  const SphereModel& model,
+                                  const std::vector<RendererColumn>& renderer);
 
 CommandTable mc_table(const std::vector<std::string>& args, const Arguments& a,
                       const TableContext& context) {
@@ -164,8 +171,12 @@ CommandTable mc_table(const std::vector<std::string>& args, const Arguments& a,
   o.seed = std::uint64_t(seed);
   o.batches = int(a.integer("batches").value_or(10));
   const std::string light = a.text("light").value_or("pencil");
-  if (light != "pencil" && light != "directional")
-    throw UsageError("--light: '" + light + "' is not one of pencil, directional");
+  if (light != "pencil" && light != "directional" && light != "environment")
+    throw UsageError("--light: '" + light + "' is not one of pencil, directional, environment");
+  if (light == "environment") return mc_environment_table(args, a, context, o, model, renderer);
+  for (const char* option : {"env", "env-rotation", "sh-order", "width", "height", "channel"})
+    if (a.has(option))
+      throw UsageError(std::string("--") + option + " goes with --light environment");
   const bool directional = light == "directional";
   if (directional && model.single_scattering)
     throw UsageError("--single-scattering: not computed under the distant light yet (issue "

@@ -1,0 +1,91 @@
+#include "environment_options.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "arguments.h"
+#include "environment_file.h"
+#include "parameter_error.h"
+
+namespace sss::cli {
+
+ResolvedEnvironment resolve_environment(const Arguments& a) {
+  ResolvedEnvironment r;
+  long long order = 24;
+  if (const auto l = a.integer("sh-order")) {
+    if (*l < 0 || *l > 64) throw ParameterError("sh-order", static_cast<double>(*l), "[0, 64]", "");
+    order = *l;
+  }
+  const auto spec = a.text("env");
+  if (!spec || spec->empty())
+    throw UsageError(std::string("missing --env SPEC (") + environment_spec_help() + ")");
+  r.spec = *spec;
+  if (const auto rot = a.number("env-rotation")) {
+    require_in_range("env-rotation", *rot, -360.0, 360.0, "deg");
+    r.rotation_deg = *rot;
+  }
+  try {
+    r.environment = load_environment(*spec, static_cast<int>(order));
+  } catch (const EnvironmentError& e) {
+    throw UsageError(e.what());
+  }
+  if (r.rotation_deg != 0) rotate_environment(r.environment, r.rotation_deg);
+  return r;
+}
+
+ZonalColumnsFn lit_zonal_columns(const Medium& medium, double radius_mm, const LitOptions& options,
+                                 const std::vector<RendererColumn>& renderer) {
+  return [=](const std::vector<double>& angles) {
+    const LitProfile p = lit_profiles({medium}, radius_mm, angles, options).front();
+    ZonalColumns z;
+    const std::vector<double> none(angles.size(), 0.0);
+    z.names = {"exact", "dipole", "local"};
+    z.values = {p.exact, p.dipole, p.local};
+    z.errors = {p.exact_error, none, none};
+    LitColumnOptions lo;
+    lo.tolerance = std::max(options.tolerance, 1e-6);
+    for (NamedColumn& c : renderer_lit_columns(medium, radius_mm, angles, renderer, lo)) {
+      z.names.push_back(c.name);
+      z.values.push_back(std::move(c.values));
+      z.errors.push_back(none);
+    }
+    return z;
+  };
+}
+
+EnvironmentMap patch_averaged_map(const Environment& env, std::size_t channel,
+                                  const ZonalColumnsFn& columns, std::size_t width,
+                                  std::size_t height, std::size_t sub) {
+  const EnvironmentMap fine = environment_map(env, channel, columns, width * sub, height * sub);
+  EnvironmentMap out;
+  out.width = width;
+  out.height = height;
+  out.names = fine.names;
+  out.values.assign(fine.names.size(), std::vector<double>(width * height, 0.0));
+  out.errors = out.values;
+  const std::size_t fw = width * sub, fh = height * sub;
+  for (std::size_t j = 0; j < height; ++j)
+    for (std::size_t i = 0; i < width; ++i) {
+      out.theta_deg.push_back((j + 0.5) * 180.0 / double(height));
+      out.phi_deg.push_back(-180.0 + (i + 0.5) * 360.0 / double(width));
+      double total = 0;
+      for (std::size_t jj = j * sub; jj < (j + 1) * sub; ++jj) {
+        const double solid = std::cos(M_PI * double(jj) / double(fh)) -
+                             std::cos(M_PI * double(jj + 1) / double(fh));  // per column
+        for (std::size_t ii = i * sub; ii < (i + 1) * sub; ++ii) {
+          total += solid;
+          for (std::size_t c = 0; c < fine.names.size(); ++c) {
+            out.values[c][j * width + i] += solid * fine.values[c][jj * fw + ii];
+            out.errors[c][j * width + i] += solid * fine.errors[c][jj * fw + ii];
+          }
+        }
+      }
+      for (std::size_t c = 0; c < fine.names.size(); ++c) {
+        out.values[c][j * width + i] /= total;
+        out.errors[c][j * width + i] /= total;
+      }
+    }
+  return out;
+}
+
+}  // namespace sss::cli

@@ -1,0 +1,37 @@
+// What `env` and `mc --light environment` share (issue #22): the --env, --env-rotation and
+// --sh-order options, lit's columns as a zonal response, and maps averaged over patches.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "lighting/distant_light.h"
+#include "lighting/environment_response.h"
+#include "renderer/renderer_models.h"
+
+namespace sss::cli {
+
+class Arguments;
+
+struct ResolvedEnvironment {
+  Environment environment;
+  std::string spec;
+  double rotation_deg = 0;
+};
+// UsageError for a bad spec or file (the message names it), ParameterError for the numbers.
+ResolvedEnvironment resolve_environment(const Arguments& a);
+
+// lit's exact (LitOptions::model), dipole and local columns and the renderer models' of one
+// medium, as a zonal response.
+ZonalColumnsFn lit_zonal_columns(const Medium& medium, double radius_mm,
+                                 const LitOptions& options,
+                                 const std::vector<RendererColumn>& renderer);
+
+// The map averaged over each of W × H patches: `environment_map` on a grid `sub` times finer
+// in both angles, each patch the solid-angle-weighted mean of its sub² pixels.
+EnvironmentMap patch_averaged_map(const Environment& env, std::size_t channel,
+                                  const ZonalColumnsFn& columns, std::size_t width,
+                                  std::size_t height, std::size_t sub = 4);
+
+}  // namespace sss::cli
