@@ -26,6 +26,7 @@ add_library(sss_core STATIC
   lighting/spherical_harmonics.cpp
   lighting/environment.cpp
   lighting/environment_response.cpp
+  lighting/band_factors.cpp
   sphere/sphere_model.cpp
   sphere/model_series.cpp
   sphere/planar_models.cpp

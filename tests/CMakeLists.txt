@@ -18,11 +18,13 @@ add_executable(sss-tests
   core/test_extended_reference.cpp
   core/test_curvature_study.cpp
   core/test_monte_carlo.cpp
+  core/test_monte_carlo_environment.cpp
   core/numerics/test_quadrature.cpp
   core/lighting/test_distant_light.cpp
   core/lighting/test_lit_pipeline.cpp
   core/lighting/test_penner_lut.cpp
   core/lighting/test_environment.cpp
+  core/lighting/test_band_factors.cpp
   core/renderer/test_photon_beam_diffusion.cpp
   core/renderer/test_normalized_diffusion.cpp
   core/renderer/test_directional_dipole.cpp

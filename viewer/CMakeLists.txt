@@ -11,7 +11,8 @@ find_package(tinyexr CONFIG REQUIRED)  # Debian libtinyexr-dev: the LUT as OpenE
 find_package(PNG REQUIRED)             # libpng: the LUT as 16-bit PNG
 
 # Files the non-rendering commands write: PNG (stb), the LUT as EXR and 16-bit PNG.
-add_library(sss_files STATIC png_file.cpp lut_file.cpp text_quoting.cpp environment_file.cpp)
+add_library(sss_files STATIC png_file.cpp lut_file.cpp band_factor_file.cpp text_quoting.cpp
+            environment_file.cpp)
 target_include_directories(sss_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sss_files PUBLIC sss_core PkgConfig::STB tinyexr::tinyexr PNG::PNG)
 

@@ -17,16 +17,19 @@ struct Projection {
   std::vector<std::vector<double>> beta;
 };
 
-// β_l = 2π Σ w_i B(t_i) P_l(t_i) on n nodes per half of [−1, 1].
+// β_l = 2π Σ w_i B(t_i) P_l(t_i), n nodes on each panel of [−1, 1] between kZonalBreaks.
 Projection project(const ZonalColumnsFn& fn, int lmax, std::size_t n) {
   const QuadratureRule& g = gauss_legendre(n);
   std::vector<double> t, w;  // t decreasing, so that γ = acos t increases
-  for (int half = 0; half < 2; ++half)
+  constexpr std::size_t panels = sizeof kZonalBreaks / sizeof kZonalBreaks[0] - 1;
+  for (std::size_t p = panels; p-- > 0;) {
+    const double a = kZonalBreaks[p], b = kZonalBreaks[p + 1];
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t k = n - 1 - i;
-      t.push_back(half == 0 ? 0.5 * (g.node[k] + 1) : 0.5 * (g.node[k] - 1));
-      w.push_back(0.5 * g.weight[k]);
+      t.push_back(a + 0.5 * (b - a) * (g.node[k] + 1));
+      w.push_back(0.5 * (b - a) * g.weight[k]);
     }
+  }
   std::vector<double> angles(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) angles[i] = std::acos(t[i]) / kDegree;
   Projection p;

@@ -31,11 +31,13 @@ struct ZonalCoefficients {
   std::vector<std::vector<double>> error;  // estimate of |β_l − true|
 };
 
-// β_l for l ≤ lmax by Gauss–Legendre with `nodes` points on each of [−1, 0] and [0, 1]
-// (`local` has the terminator's kink at t = 0), the error estimated as the difference from
-// half as many nodes plus the columns' own errors integrated; two calls of `columns`.
+// β_l for l ≤ lmax by Gauss–Legendre with `nodes` points on each panel between the
+// breaks in t = cos γ (`local` has the terminator's kink at t = 0, wrap shading with w = ½
+// at t = −½), the error estimated as the difference from half as many nodes plus the
+// columns' own errors integrated; two calls of `columns`.
+constexpr double kZonalBreaks[] = {-1.0, -0.5, 0.0, 0.5, 1.0};
 ZonalCoefficients zonal_coefficients(const ZonalColumnsFn& columns, int lmax,
-                                     std::size_t nodes = 96);
+                                     std::size_t nodes = 48);
 
 struct EnvironmentMap {
   std::size_t width = 0, height = 0;

@@ -322,3 +322,49 @@ TEST_CASE("lut exits 1 when its file cannot be written", "[cli][lut]") {
   CHECK(r.status == 1);
   CHECK_THAT(r.err, Catch::Contains("cannot write /nonexistent-dir/table.csv"));
 }
+
+TEST_CASE("lut --sh writes the band factors as CSV and JSON, and refuses what does not fit",
+          "[cli][lut][sh-lut]") {
+  const std::string path = output_path("lut_sh.csv");
+  const Run r = run_cli({"lut", "--material", "Skin1", "--model", "best", "--sh", "4",
+                         "--height", "3", "--out", path});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Csv csv = parse_csv(slurp(path));
+  CHECK(csv.header == "l,radius_mm,r,g,b");
+  REQUIRE(csv.rows.size() == 5 * 3);
+  // The same rows as the N.L table at these options.
+  const PreintegratedLut axes = lut_axes(skin1(), [] {
+    LutSpec s;
+    s.width = 2;
+    s.height = 3;
+    return s;
+  }());
+  for (std::size_t row = 0; row < 3; ++row)
+    for (int l = 0; l <= 4; ++l) {
+      const std::vector<std::string>& cells = csv.rows[row * 5 + l];
+      CHECK(cells[0] == std::to_string(l));
+      CHECK(std::stod(cells[1]) == Approx(axes.radius_mm[row]).epsilon(1e-15));
+    }
+  const std::string json = slurp(lut_json_path(path));
+  for (const char* key : {"\"model\": \"best\"", "\"flat_beta\": ", "\"lambert_beta\": ",
+                          "\"wrap_beta\": ", "\"ill_conditioned\": "})
+    CHECK_THAT(json, Catch::Contains(key));
+
+  auto refused = [&](std::vector<std::string> more, const std::string& text) {
+    std::vector<std::string> args = {"lut", "--material", "Skin1", "--sh", "4"};
+    args.insert(args.end(), more.begin(), more.end());
+    const Run bad = run_cli(args);
+    INFO(bad.err);
+    CHECK(bad.status == 2);
+    CHECK_THAT(bad.err, Catch::Contains(text));
+  };
+  const std::string out = output_path("lut_sh_refused.csv");
+  refused({"--model", "penner", "--out", out}, "is not one of exact, best, dipole (with --sh)");
+  refused({"--model", "exact", "--width", "8", "--out", out}, "--width is for the N.L table");
+  refused({"--model", "exact", "--out", output_path("lut_sh.png")}, "no PNG");
+  CHECK_FALSE(exists(out));
+  const Run order = run_cli({"lut", "--material", "Skin1", "--model", "exact", "--sh", "65", "--out", out});
+  CHECK(order.status == 2);
+  CHECK_THAT(order.err, Catch::Contains("sh = 65 is outside the valid range [0, 64] (--sh)"));
+}

@@ -41,9 +41,10 @@ DESCRIPTION
     Funk-Hecke,
         B(n) = Sum_l beta_l Sum_m L_lm Y_lm(n) + Sum_s E_s B(acos(n.w_s)),
         beta_l = 2 pi Int_-1^1 B(t) P_l(t) dt,
-    beta_l by Gauss-Legendre over lit's values on [-1, 0] and [0, 1] (96 nodes each;
-    the difference from 48 is the error estimate) and the suns exactly, as lit at
-    their angles. A Lambertian surface has beta = (pi, 2 pi/3, pi/4, 0, ...).
+    beta_l by Gauss-Legendre over lit's values on four panels of t = cos gamma, split
+    at -1/2, 0 and 1/2 where wrap shading and `local` have kinks (48 nodes each; the
+    difference from 24 is the error estimate), and the suns exactly, as lit at their
+    angles. A Lambertian surface has beta = (pi, 2 pi/3, pi/4, 0, ...).
 
 ENVIRONMENTS (--env SPEC)
     uniform          radiance 1 sr^-1 from every direction
@@ -72,11 +73,15 @@ OPTIONS
                        and the environment's colour for the CSV (r by default)
     --width W, --height H
                        the map of normals, each in [2, 4096]; default 64 x 32
-    --out FILE         FILE.csv: rows theta_deg,phi_deg,exact,dipole,local, then the
-                       --models columns, exact_error, exact_status (as lit's); FILE.exr:
+    --out FILE         FILE.csv: rows theta_deg,phi_deg,exact,dipole,local,wrap, then
+                       the --models columns, exact_error, exact_status (as lit's); wrap
+                       is energy-conserving wrap shading (Sloan et al. 2010),
+                       max(0, cos gamma + 1/2)/(3/2)^2 times the half-space's total
+                       diffuse reflectance and the mean transmittance Tbar (what
+                       `local` returns under uniform light); FILE.exr:
                        the --column's three channels (the material's r, g, b under the
                        environment's r, g, b; a grey medium under all three), linear float
-    --column NAME      for EXR: exact (default), dipole, local or a --models column
+    --column NAME      for EXR: exact (default), dipole, local, wrap or a --models column
     --source, --boundary, --diffusion, --exitance, --models, --tolerance
                        the exact column's model and the renderer columns, as for lit
     --help             this text

@@ -5,6 +5,8 @@
 
 #include "arguments.h"
 #include "environment_file.h"
+#include "numerics/quadrature.h"
+#include "optics/fresnel.h"
 #include "parameter_error.h"
 
 namespace sss::cli {
@@ -35,13 +37,30 @@ ResolvedEnvironment resolve_environment(const Arguments& a) {
 
 ZonalColumnsFn lit_zonal_columns(const Medium& medium, double radius_mm, const LitOptions& options,
                                  const std::vector<RendererColumn>& renderer) {
+  // Wrap shading's scale: the half-space's total diffuse reflectance (local at γ = 0 over
+  // the normal transmittance) times the cosine-weighted mean transmittance T̄, so that it
+  // returns what `local` returns under uniform light.
+  const double total = lit_profiles({medium}, INFINITY, {0.0}, options).front().local[0] /
+                       normal_transmittance(medium.eta);
+  double mean_transmittance = 0;
+  const QuadratureRule& g = gauss_legendre(64);
+  for (std::size_t i = 0; i < g.node.size(); ++i) {
+    const double mu = 0.5 * (g.node[i] + 1);
+    mean_transmittance += g.weight[i] * mu * fresnel_transmittance_in(medium.eta, mu);
+  }
+  const double wrap_scale = total * mean_transmittance;
   return [=](const std::vector<double>& angles) {
     const LitProfile p = lit_profiles({medium}, radius_mm, angles, options).front();
     ZonalColumns z;
     const std::vector<double> none(angles.size(), 0.0);
-    z.names = {"exact", "dipole", "local"};
-    z.values = {p.exact, p.dipole, p.local};
-    z.errors = {p.exact_error, none, none};
+    std::vector<double> wrap;
+    for (double a : angles) {
+      const double t = std::cos(a * M_PI / 180);
+      wrap.push_back(wrap_scale * std::max(0.0, t + kWrap) / ((1 + kWrap) * (1 + kWrap)));
+    }
+    z.names = {"exact", "dipole", "local", "wrap"};
+    z.values = {p.exact, p.dipole, p.local, wrap};
+    z.errors = {p.exact_error, none, none, none};
     LitColumnOptions lo;
     lo.tolerance = std::max(options.tolerance, 1e-6);
     for (NamedColumn& c : renderer_lit_columns(medium, radius_mm, angles, renderer, lo)) {

@@ -22,8 +22,11 @@ struct ResolvedEnvironment {
 // UsageError for a bad spec or file (the message names it), ParameterError for the numbers.
 ResolvedEnvironment resolve_environment(const Arguments& a);
 
-// lit's exact (LitOptions::model), dipole and local columns and the renderer models' of one
-// medium, as a zonal response.
+// lit's exact (LitOptions::model), dipole and local columns, energy-conserving wrap
+// shading (Sloan et al. 2010) max(0, cos γ + w)/(1 + w)² with w = kWrap, scaled to return
+// what `local` does under uniform light (the half-space's total diffuse reflectance times
+// the mean transmittance T̄), and the renderer models' of one medium, as a zonal response.
+constexpr double kWrap = 0.5;
 ZonalColumnsFn lit_zonal_columns(const Medium& medium, double radius_mm,
                                  const LitOptions& options,
                                  const std::vector<RendererColumn>& renderer);

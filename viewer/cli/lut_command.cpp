@@ -10,6 +10,7 @@
 #include "command_support.h"
 #include "commands.h"
 #include "lighting/preintegrated_lut.h"
+#include "band_factor_file.h"
 #include "lut_file.h"
 #include "materials.h"
 #include "parameter_error.h"
@@ -25,6 +26,8 @@ SYNOPSIS
                      [--width W --height H] [--min-radius R --max-radius R]
                      [--tolerance T] [--backend cpu|opencl] [--precision double|float]
                      [--device N]
+    sss-explorer lut ... --model exact|best|dipole --sh L --out FILE.exr|FILE.csv
+                     [--height H] [--min-radius R --max-radius R]
 
 DESCRIPTION
     The look-up table of pre-integrated skin shading (Penner & Borshukov, "Pre-Integrated
@@ -65,6 +68,18 @@ AXES
     memory and the top row of the image. Every row's radius lies strictly between
     min-radius and max-radius.
 
+SH BAND FACTORS (--sh L)
+    For engines that light by spherical harmonics (issue #22): under an environment
+    L = Sum L_lm Y_lm a sphere's exitance is Sum_l beta_l Sum_m L_lm Y_lm(n), beta_l =
+    2 pi Int B(t) P_l(t) dt of the distant light's response B (`sss-explorer env`). --sh L
+    writes beta_l(R0)/beta_l(inf) for l = 0..L (columns) on the same curvature rows, per
+    channel: the factor by which band l of the flat surface's response changes with
+    curvature. The JSON beside it gives the flat beta_l(inf), Lambert's A_l (pi, 2 pi/3,
+    pi/4, 0, -pi/24, ...) and energy-conserving wrap shading's beta_l (w = 1/2). Where
+    |beta_l(inf)| < 1e-3 beta_0(inf) (odd l >= 3) the ratio is ill-conditioned: written
+    as 0 and listed ("ill_conditioned"). Models exact, best or dipole; CSV rows
+    l,radius_mm,r,g,b or EXR (L + 1 wide); no PNG (factors may be negative).
+
 OPTIONS
     --material NAME    a Jensen et al. 2001 material, its r, g, b coefficients and eta
                        (case-insensitive)
@@ -103,7 +118,7 @@ namespace {
 const std::vector<std::string> kValueOptions = {
     "material",   "sigma-s",    "sigma-a",   "eta",     "model",     "out",    "width",
     "height",     "min-radius", "max-radius", "tolerance", "backend", "precision", "device",
-    "g"};
+    "g",          "sh"};
 
 // --material NAME (its three channels and η), or --sigma-s/--sigma-a lists of one value
 // or three; --eta overrides either.
@@ -188,6 +203,56 @@ ResolvedLut resolve(const Arguments& a) {
   return r;
 }
 
+// lut --sh L: the band factors (lighting/band_factors.h) instead of the N.L table.
+int run_band_factors(const std::vector<std::string>& args, const Arguments& a, std::ostream& err) {
+  if (a.has("width"))
+    throw UsageError("--width is for the N.L table; with --sh the columns are the orders l = 0..L");
+  const LutMedium medium = resolve_lut_medium(a);
+  BandFactorSpec spec;
+  const auto model = a.text("model");
+  if (!model) throw UsageError("missing --model (exact, best, dipole)");
+  const auto parsed = parse_lut_model(*model);
+  if (!parsed || *parsed == LutModel::penner)
+    throw UsageError("--model: '" + *model + "' is not one of exact, best, dipole (with --sh)");
+  spec.model = *parsed;
+  const long long order = *a.integer("sh");
+  if (order < 0 || order > 64) throw ParameterError("sh", double(order), "[0, 64]", "");
+  spec.order = static_cast<int>(order);
+  spec.height = size_option(a, "height", spec.height);
+  spec.min_radius_mm = a.number("min-radius").value_or(spec.min_radius_mm);
+  spec.max_radius_mm = a.number("max-radius").value_or(spec.max_radius_mm);
+  spec.tolerance = a.number("tolerance").value_or(spec.tolerance);
+  const auto out = a.text("out");
+  if (!out || out->empty()) throw UsageError("missing --out FILE.exr|FILE.csv");
+  const auto format = lut_format_for(*out);
+  if (!format || *format == LutFormat::png)
+    throw UsageError("--out: '" + *out + "' does not end in .exr or .csv (--sh: no PNG, factors "
+                     "may be negative)");
+  if (a.has("backend") || a.has("precision") || a.has("device"))
+    throw UsageError("--sh runs on the CPU (no --backend, --precision, --device)");
+  const auto start = std::chrono::steady_clock::now();
+  const BandFactors table = band_factors(medium.rgb, spec);
+  LutFileInfo info;
+  info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  info.command = "sss-explorer lut " + quote_command_line(args);
+  info.material = medium.material;
+  std::vector<std::string> written;
+  std::string why;
+  if (!write_band_factor_files(*out, table, info, &written, &why)) {
+    err << "sss-explorer lut: " << why << "\n";
+    return 1;
+  }
+  std::size_t ill = 0;
+  for (char c : table.ill_conditioned) ill += c != 0;
+  err << "sss-explorer lut: wrote " << written[0] << " and " << written[1] << " (orders 0.."
+      << spec.order << " x " << spec.height << " radii, model " << lut_model_name(spec.model)
+      << ", " << format_number(std::round(info.seconds * 1000) / 1000) << " s)\n";
+  if (ill > 0)
+    err << "sss-explorer lut: " << ill << " (order, channel) pairs have |beta_l(inf)| < 1e-3 "
+        << "beta_0(inf) and are written as 0 (listed in the JSON)\n";
+  return 0;
+}
+
 }  // namespace
 
 int run_lut(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -197,6 +262,7 @@ int run_lut(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       out << kLutHelp;
       return 0;
     }
+    if (a.has("sh")) return run_band_factors(args, a, err);
     const ResolvedLut r = resolve(a);
     const auto summer =
         choose_summer("lut", r.backend.backend, r.backend.precision, r.backend.device, err);

@@ -101,8 +101,9 @@ CommandTable mc_environment_table(const std::vector<std::string>& args, const Ar
   t.add_numbers("exact", d.values[0]);
   t.add_numbers("dipole", d.values[1]);
   t.add_numbers("local", d.values[2]);
+  t.add_numbers("wrap", d.values[3]);
   t.add_numbers("model", m.values[0]);
-  for (std::size_t k = 3; k < d.names.size(); ++k) t.add_numbers(d.names[k], d.values[k]);
+  for (std::size_t k = 4; k < d.names.size(); ++k) t.add_numbers(d.names[k], d.values[k]);
   return t;
 }
 
