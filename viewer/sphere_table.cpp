@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lighting/environment_response.h"
+#include "lighting/spherical_harmonics.h"
 #include "parameter_error.h"
 
 namespace sss {
@@ -115,6 +117,77 @@ LitTable make_lit_table(const std::vector<Medium>& rgb, double radius_mm,
   require_finite_radius(radius_mm);
   return make_lit_table(
       lit_profiles(rgb, radius_mm, lit_table_angles_deg(rgb, radius_mm), options, summer));
+}
+
+EnvironmentShading make_environment_shading(const std::vector<Medium>& rgb, double radius_mm,
+                                            const Environment& env, const LitOptions& options,
+                                            SeriesSummer* summer) {
+  require_finite_radius(radius_mm);
+  EnvironmentShading s;
+  s.lmax = env.lmax;
+  s.suns = env.suns;
+  s.description = env.description;
+  if (!env.suns.empty()) s.lit = make_lit_table(rgb, radius_mm, options, summer);
+  // β_l of the six columns (exact r, g, b, dipole r, g, b) in one projection.
+  const ZonalColumnsFn columns = [&](const std::vector<double>& angles) {
+    const std::vector<LitProfile> p = lit_profiles(rgb, radius_mm, angles, options, summer);
+    ZonalColumns z;
+    for (int row = 0; row < 2; ++row)
+      for (std::size_t c = 0; c < 3; ++c) {
+        const LitProfile& q = p[p.size() == 3 ? c : 0];
+        z.names.push_back(row == 0 ? "exact" : "dipole");
+        z.values.push_back(row == 0 ? q.exact : q.dipole);
+        z.errors.push_back(std::vector<double>(angles.size(), 0.0));
+      }
+    return z;
+  };
+  bool smooth = false;
+  for (const Rgb& v : env.radiance_sh) smooth |= v[0] != 0 || v[1] != 0 || v[2] != 0;
+  for (int row = 0; row < 2; ++row) s.sh_rgb[row].assign(3 * sh_count(env.lmax), 0.0f);
+  for (const Rgb& v : env.radiance_sh)
+    for (int c = 0; c < 3; ++c) s.radiance_rgb.push_back(static_cast<float>(v[c]));
+  if (smooth) {
+    const ZonalCoefficients z = zonal_coefficients(columns, env.lmax);
+    for (int l = 0; l <= env.lmax; ++l)
+      for (int m = -l; m <= l; ++m)
+        for (int row = 0; row < 2; ++row)
+          for (int c = 0; c < 3; ++c)
+            s.sh_rgb[row][3 * sh_index(l, m) + c] =
+                static_cast<float>(z.beta[3 * row + c][l] * env.radiance_sh[sh_index(l, m)][c]);
+  }
+  for (int j = 0; j < 32; ++j)
+    for (int i = 0; i < 64; ++i) {
+      const double theta = (j + 0.5) * M_PI / 32, phi = -M_PI + (i + 0.5) * 2 * M_PI / 64;
+      for (int row = 0; row < 2; ++row) {
+        const Rgb v = shade_environment(s, row, std::sin(theta) * std::cos(phi),
+                                        std::sin(theta) * std::sin(phi), std::cos(theta));
+        s.peak_luminance =
+            std::max(s.peak_luminance, 0.2126 * v[0] + 0.7152 * v[1] + 0.0722 * v[2]);
+      }
+    }
+  return s;
+}
+
+Rgb shade_environment(const EnvironmentShading& s, int row, double x, double y, double z) {
+  Rgb out{};
+  std::vector<double> basis;
+  real_sh(s.lmax, x, y, z, basis);
+  for (std::size_t k = 0; k < basis.size(); ++k)
+    for (int c = 0; c < 3; ++c) out[c] += s.sh_rgb[row][3 * k + c] * basis[k];
+  const std::vector<float>& table = row == 0 ? s.lit.exact_rgb : s.lit.dipole_rgb;
+  for (const EnvironmentSun& sun : s.suns) {
+    const double st = std::sin(sun.theta_deg * M_PI / 180), ct = std::cos(sun.theta_deg * M_PI / 180);
+    const double sx = st * std::cos(sun.phi_deg * M_PI / 180), sy = st * std::sin(sun.phi_deg * M_PI / 180);
+    const double gamma = std::acos(std::clamp(x * sx + y * sy + z * ct, -1.0, 1.0)) * 180 / M_PI;
+    // Linear interpolation in γ between the table's angles, as the shader does.
+    const std::vector<double>& a = s.lit.angle_deg;
+    const std::size_t hi = std::min<std::size_t>(
+        a.size() - 1, std::max<std::size_t>(1, std::upper_bound(a.begin(), a.end(), gamma) - a.begin()));
+    const double f = std::clamp((gamma - a[hi - 1]) / (a[hi] - a[hi - 1]), 0.0, 1.0);
+    for (int c = 0; c < 3; ++c)
+      out[c] += sun.irradiance[c] * ((1 - f) * table[3 * (hi - 1) + c] + f * table[3 * hi + c]);
+  }
+  return out;
 }
 
 }  // namespace sss

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lighting/distant_light.h"
+#include "lighting/environment.h"
 #include "medium.h"
 #include "sphere_profile.h"
 
@@ -70,5 +71,27 @@ LitTable make_lit_table(const std::vector<LitProfile>& channels);
 // radius (finite radius only), Cancelled when options.cancel is set.
 LitTable make_lit_table(const std::vector<Medium>& rgb, double radius_mm,
                         const LitOptions& options = {}, SeriesSummer* summer = nullptr);
+
+// An environment (issue #22) for the shaded sphere: the smooth part as the response's SH
+// coefficients β_l L_lm per channel (lighting/environment_response.h), row 0 exact, row 1
+// the paper's dipole, and the suns looked up in a LitTable, both in the environment's frame.
+struct EnvironmentShading {
+  int lmax = 0;
+  std::vector<float> sh_rgb[2];  // [row]: sh_count(lmax) × 3, β_l L_lm (l of the index)
+  std::vector<float> radiance_rgb;  // sh_count(lmax) × 3: L_lm itself (the specular layer)
+  LitTable lit;                  // B/E0 for the suns (empty when there are none)
+  std::vector<EnvironmentSun> suns;
+  double peak_luminance = 0;     // Rec. 709, max over 64 × 32 normals of both rows
+  std::string description;
+};
+
+// Throws ParameterError on invalid media or radius (finite only), Cancelled.
+EnvironmentShading make_environment_shading(const std::vector<Medium>& rgb, double radius_mm,
+                                            const Environment& env, const LitOptions& options = {},
+                                            SeriesSummer* summer = nullptr);
+
+// The shading's exitance (per channel) at a normal given in the environment's frame: what the
+// sphere renderer's shader computes, on the CPU (for the peak and for tests).
+Rgb shade_environment(const EnvironmentShading& shading, int row, double x, double y, double z);
 
 }  // namespace sss

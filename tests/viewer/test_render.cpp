@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "gl/sphere_camera.h"
 #include "headless/headless_render.h"
+#include "lighting/environment.h"
 #include "materials.h"
 #include "png_file.h"
 #include "sphere_table.h"
@@ -352,4 +353,64 @@ TEST_CASE("the window's pencil table: fine enough to zoom into, and the glow's e
   CHECK(glow * radius < 100);  // mm: far inside the 940 mm half circumference
   const SphereTable potato = make_sphere_table(rgb_of("Potato"), 10, 512, {}, nullptr, M_PI);
   CHECK(glow_half_angle_rad(potato, 1e-4) > 1.0);
+}
+
+TEST_CASE("render --env: every pixel is the CPU's shading of its normal", "[viewer][render][env]") {
+  // Skin1 at 10 mm under a sun over a sky (SH to l = 24 and one sun), turned 25 degrees; the
+  // linear tone map makes a pixel 255 (B/peak)^(1/2.2) exactly, before 8-bit rounding.
+  const EnvironmentShading shading =
+      make_environment_shading(rgb_of("Skin1"), 10.0, parse_environment_spec("sky:40,30"));
+  const int side = 96;
+  const double rotation = 25 * M_PI / 180;
+  const Image im = render_environment_sphere_headless(shading, side, side, 0, 25.0, 2, false, 0.3, 1.3);
+  int compared = 0;
+  for (int y = 4; y < side; y += 7)
+    for (int x = 4; x < side; x += 7) {
+      const double px = (x + 0.5) / side * 2 - 1, py = 1 - (y + 0.5) / side * 2;
+      if (std::fabs(px) < 0.05) continue;  // the split line
+      const double qx = px / gl::SphereCamera::kFill, qy = py / gl::SphereCamera::kFill;
+      const double r2 = qx * qx + qy * qy;
+      if (r2 > 0.9) continue;
+      const double nz = std::sqrt(1 - r2);  // the home view: camera = world
+      const double ex = nz, ey = qx, ez = qy;  // the environment's frame (world_from_environment)
+      const Rgb b = shade_environment(shading, px < 0 ? 0 : 1,
+                                      std::cos(rotation) * ex + std::sin(rotation) * ey,
+                                      -std::sin(rotation) * ex + std::cos(rotation) * ey, ez);
+      for (int c = 0; c < 3; ++c) {
+        const double expected = 255 * std::pow(std::clamp(b[c] / shading.peak_luminance, 0.0, 1.0), 1 / 2.2);
+        const int got = im.rgba[(static_cast<std::size_t>(y) * side + x) * 4 + c];
+        INFO("pixel " << x << "," << y << " channel " << c << " B " << b[c]);
+        // 8-bit rounding (half a level) and float arithmetic in the shader (~1e-6 of B,
+        // under a level): one level, plus the pixel's own sub-pixel position.
+        CHECK(std::fabs(got - expected) <= 1.5);
+      }
+      ++compared;
+    }
+  CHECK(compared > 80);
+}
+
+TEST_CASE("render --env: tone maps, specular, and bad input", "[viewer][render][env][cli]") {
+  const std::string dir = std::string(SSS_TEST_OUTPUT_DIR);
+  auto run = [&](std::vector<std::string> more) {
+    std::vector<std::string> args = {"render", "--material", "Skin1", "--radius", "10",
+                                     "--width", "64", "--height", "64", "--out", dir + "/env.png"};
+    args.insert(args.end(), more.begin(), more.end());
+    std::ostringstream out, err;
+    const int status = cli::run(args, out, err);
+    return std::make_pair(status, err.str());
+  };
+  for (const char* tone : {"drago", "aces", "linear"}) CHECK(run({"--env", "rh01:grace", "--tone", tone}).first == 0);
+  int w = 0, h = 0;
+  CHECK(run({"--env", "sky:30,0", "--specular", "0.2"}).first == 0);
+  const std::vector<unsigned char> with = read_png(dir + "/env.png", w, h);
+  CHECK(run({"--env", "sky:30,0"}).first == 0);
+  const std::vector<unsigned char> without = read_png(dir + "/env.png", w, h);
+  long brighter = 0;
+  for (std::size_t i = 0; i < with.size(); ++i) brighter += with[i] > without[i];
+  CHECK(brighter > 0);  // the highlight adds light
+  CHECK_THAT(run({"--env", "rh01:x"}).second, Catch::Contains("'x' is not one of grace"));
+  CHECK(run({"--env", "uniform", "--light", "30"}).first == 2);
+  CHECK(run({"--env", "uniform", "--tone", "filmic"}).first == 2);
+  CHECK(run({"--env", "uniform", "--specular", "0"}).first == 2);
+  CHECK(run({"--tone", "aces"}).first == 2);
 }

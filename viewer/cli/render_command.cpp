@@ -8,6 +8,7 @@
 #include "command_support.h"
 #include "commands.h"
 #include "app/headless_screenshot.h"
+#include "environment_options.h"
 #include "headless/headless_render.h"
 #include "materials.h"
 #include "opencl_series.h"
@@ -87,6 +88,17 @@ OPTIONS
                        `profile --help`), at the chord as renderers evaluate it; under
                        --light, pbd and directional-dipole take seconds per channel
     --backend, --precision, --device   as for `profile`
+    --env SPEC         under an environment instead (issue #22; the specs of `sss-explorer
+                       env`): each half B(n) = Sum beta_l L_lm Y_lm(n) + Sum_s E_s B(gamma_s)
+                       of its model, the environment's +z up on the image and its +x (a
+                       latitude-longitude image's centre) towards the camera
+    --env-rotation DEG turns the environment about its +z, in [-360, 360]
+    --tone T           drago (default), aces (ACES filmic, Narkowicz 2015) or linear, after
+                       --exposure, the peak at 1 at 0 EV (Drago: at its L_d,max)
+    --specular ROUGH   add a specular layer (with --env): GGX with the exact Fresnel
+                       reflectance of eta, each sun exactly, the smooth part at the mirror
+                       direction with band l attenuated by exp(-(alpha l)^2/2), alpha =
+                       ROUGH^2; ROUGH in [0.02, 1]
 
 EXIT STATUS
     0 on success (the path written is printed on stderr); 2 on invalid input; 1 when no
@@ -333,13 +345,48 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
 int run_render(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded("render", err, [&] {
     std::vector<std::string> options = kSceneOptions;
-    options.push_back("right");
+    options.insert(options.end(), {"right", "env", "env-rotation", "sh-order", "tone", "specular"});
     const Arguments a(args, options, {"help"});
     if (a.has("help")) {
       out << kRenderHelp;
       return 0;
     }
     const Scene sc = resolve_scene(a);
+    int tone = 0;
+    if (const auto t = a.text("tone")) {
+      if (*t == "aces") tone = 1;
+      else if (*t == "linear") tone = 2;
+      else if (*t != "drago") throw UsageError("--tone: '" + *t + "' is not one of drago, aces, linear");
+    }
+    if (a.has("env")) {
+      if (sc.light_polar_deg) throw UsageError("give --light or --env, not both");
+      if (a.has("right")) throw UsageError("--right is not drawn under --env yet (the dipole is)");
+      const ResolvedEnvironment env = resolve_environment(a);
+      double roughness = 0.3;
+      if (const auto r = a.number("specular")) {
+        require_in_range("specular", *r, 0.02, 1.0, "");
+        roughness = *r;
+      }
+      const auto summer = choose_summer("render", sc.backend, sc.precision, sc.device, err);
+      const EnvironmentShading shading =
+          make_environment_shading(sc.rgb, sc.radius, env.environment, {}, summer.get());
+      const Image image = render_environment_sphere_headless(
+          shading, static_cast<int>(sc.width), static_cast<int>(sc.height),
+          static_cast<float>(sc.exposure), env.rotation_deg, tone, a.has("specular"), roughness,
+          sc.rgb[0].eta);
+      if (!write_png(sc.path, image.width, image.height, image.rgba)) {
+        err << "sss-explorer render: cannot write " << sc.path << "\n";
+        return 1;
+      }
+      err << "sss-explorer render: wrote " << sc.path << " (" << image.width << "x" << image.height
+          << ", " << sc.what << ", R0 = " << format_number(sc.radius) << " mm; environment "
+          << shading.description << "; left exact, right dipole; SH to l=" << shading.lmax << ", "
+          << shading.suns.size() << " sun(s); GL: " << image.renderer << ")\n";
+      return 0;
+    }
+    if (a.has("env-rotation") || a.has("sh-order") || a.has("specular"))
+      throw UsageError("--env-rotation, --sh-order and --specular go with --env");
+    if (tone != 0) throw UsageError("--tone goes with --env (the pencil and lit renders are Drago's)");
     // --right: the dipole, or one renderer column on the right half.
     std::optional<RendererColumn> right;
     const std::string right_name = a.text("right").value_or("dipole");

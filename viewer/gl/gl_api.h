@@ -45,6 +45,8 @@ using ProcLoader = void* (*)(const char* name);
   X(PFNGLUNIFORM2FPROC, Uniform2f)                                                \
   X(PFNGLUNIFORM3FPROC, Uniform3f)                                                \
   X(PFNGLUNIFORM4FPROC, Uniform4f)                                                \
+  X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                              \
+  X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                                  \
   X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                                  \
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                    \
   X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                                    \

@@ -1,5 +1,6 @@
 #include "gl/sphere_renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -38,6 +39,13 @@ vec4 drago(vec3 lw) {
   vec3 c = y > 0.0 ? lw * (ld / y) : vec3(0.0);
   return vec4(pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
 }
+uniform int tone;         // 0 Drago, 1 ACES filmic (Narkowicz 2015), 2 linear
+vec4 tonemap(vec3 lw) {
+  if (tone == 0) return drago(lw);
+  vec3 x = lw / l_max;  // the peak at 1 at 0 EV
+  if (tone == 1) x = x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14);
+  return vec4(pow(clamp(x, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
+}
 // Each source's world luminance per channel (before `scale`) at the image point q on the
 // disk, r2 = |q|² < 1.
 vec3 shade(vec2 q, float r2);
@@ -48,7 +56,7 @@ void main() {
     color = vec4(0.0, 0.0, 0.0, 1.0);
     return;
   }
-  color = drago(max(shade(q, r2), vec3(0.0)) * scale);
+  color = tonemap(max(shade(q, r2), vec3(0.0)) * scale);
 }
 )";
 
@@ -106,6 +114,102 @@ vec3 shade(vec2 q, float r2) {
 }
 )";
 
+// Environment (issue #22): the smooth part Σ c_lm Y_lm(n) from the SH texture (row 0 exact,
+// row 1 dipole: c = β_l L_lm; row 2 the radiance L_lm for the specular layer), Y_lm by the
+// normalised recurrences of lighting/spherical_harmonics.cpp at the normal in the
+// environment's frame; each sun E_s B(γ_s) from the lit table (as kLitMain); then the
+// optional specular layer.
+const char* const kEnvMain = R"(
+uniform sampler2D sh;
+uniform int sh_lmax;
+uniform mat3 env_from_camera;
+uniform int lit_samples;
+uniform int suns;
+uniform vec3 sun_dir[8];  // towards each sun, camera coordinates
+uniform vec3 sun_e[8];    // irradiance per channel
+uniform float roughness;  // < 0: no specular layer
+uniform float eta;
+vec3 lit_lookup(vec3 n, vec3 l, int row) {
+  float past = degrees(atan(-dot(n, l), length(cross(n, l))));
+  int lo = 0, hi = lit_samples - 1;
+  while (hi - lo > 1) {
+    int mid = (lo + hi) / 2;
+    if (texelFetch(table, ivec2(mid, 0), 0).a <= past) lo = mid; else hi = mid;
+  }
+  vec4 a = texelFetch(table, ivec2(lo, row), 0), b = texelFetch(table, ivec2(hi, row), 0);
+  float f = b.a > a.a ? clamp((past - a.a) / (b.a - a.a), 0.0, 1.0) : 0.0;
+  return mix(a.rgb, b.rgb, f);
+}
+// Σ_lm att_l c_lm Y_lm(d), att_l = exp(−(w l)²/2).
+vec3 sh_sum(vec3 d, int row, float w) {
+  vec3 sum = vec3(0.0);
+  float pmm = 0.28209479177387814, re = 1.0, im = 0.0;
+  for (int m = 0; m <= sh_lmax; ++m) {
+    if (m > 0) {
+      pmm *= sqrt((2.0 * float(m) + 1.0) / (2.0 * float(m)));
+      float r = re * d.x - im * d.y;
+      im = re * d.y + im * d.x;
+      re = r;
+    }
+    float prev = 0.0, pl = pmm;
+    for (int l = m; l <= sh_lmax; ++l) {
+      float fl = float(l), fm = float(m);
+      if (l == m + 1) {
+        prev = pl;
+        pl = sqrt(2.0 * fm + 3.0) * d.z * pmm;
+      } else if (l > m + 1) {
+        float a = sqrt((4.0 * fl * fl - 1.0) / (fl * fl - fm * fm));
+        float b = sqrt(((fl - 1.0) * (fl - 1.0) - fm * fm) / (4.0 * (fl - 1.0) * (fl - 1.0) - 1.0));
+        float next = a * (d.z * pl - b * prev);
+        prev = pl;
+        pl = next;
+      }
+      float att = exp(-0.5 * w * w * fl * fl);
+      int k = l * l + l;
+      if (m == 0) {
+        sum += att * pl * texelFetch(sh, ivec2(k, row), 0).rgb;
+      } else {
+        sum += att * 1.4142135623730951 * pl *
+               (re * texelFetch(sh, ivec2(k + m, row), 0).rgb + im * texelFetch(sh, ivec2(k - m, row), 0).rgb);
+      }
+    }
+  }
+  return sum;
+}
+// Unpolarised Fresnel reflectance from air into eta at the cosine c.
+float fresnel(float c) {
+  float s2 = (1.0 - c * c) / (eta * eta);
+  if (s2 >= 1.0) return 1.0;
+  float t = sqrt(1.0 - s2);
+  float rs = (c - eta * t) / (c + eta * t), rp = (eta * c - t) / (eta * c + t);
+  return 0.5 * (rs * rs + rp * rp);
+}
+float smith_g1(float c, float a2) { return 2.0 * c / (c + sqrt(a2 + (1.0 - a2) * c * c)); }
+vec3 shade(vec2 q, float r2) {
+  vec3 n = vec3(q, sqrt(1.0 - r2));
+  int row = p.x < 0.0 ? 0 : 1;
+  vec3 out_rgb = sh_sum(env_from_camera * n, row, 0.0);
+  for (int s = 0; s < suns; ++s) out_rgb += sun_e[s] * lit_lookup(n, sun_dir[s], row);
+  if (roughness >= 0.0) {
+    vec3 v = vec3(0.0, 0.0, 1.0);
+    float nv = max(dot(n, v), 1e-4), alpha = max(roughness * roughness, 1e-3), a2 = alpha * alpha;
+    for (int s = 0; s < suns; ++s) {
+      vec3 l = sun_dir[s];
+      float nl = dot(n, l);
+      if (nl <= 0.0) continue;
+      vec3 h = normalize(l + v);
+      float nh = max(dot(n, h), 0.0), dd = nh * nh * (a2 - 1.0) + 1.0;
+      float d = a2 / (3.141592653589793 * dd * dd);
+      float g = smith_g1(nl, a2) * smith_g1(nv, a2);
+      out_rgb += 3.141592653589793 * sun_e[s] * d * g * fresnel(max(dot(v, h), 0.0)) / (4.0 * nv);
+    }
+    vec3 r = reflect(-v, n);
+    out_rgb += 3.141592653589793 * fresnel(nv) * max(sh_sum(env_from_camera * r, 2, alpha), vec3(0.0));
+  }
+  return out_rgb;
+}
+)";
+
 constexpr double kWorldMax = 100.0;  // the peak's world luminance at exposure 0
 
 GLuint make_texture(const Api& gl) {
@@ -131,13 +235,29 @@ bool SphereRenderer::init(const Api& api, std::string* error) {
   if (!pencil_program_) return false;
   lit_program_ = link_program(api, kVertexShader, lit.c_str(), error);
   if (!lit_program_) return false;
-  for (auto [program, u] : {std::pair{pencil_program_, &pencil_}, std::pair{lit_program_, &lit_}}) {
+  const std::string env = std::string(kFragmentCommon) + kEnvMain;
+  env_program_ = link_program(api, kVertexShader, env.c_str(), error);
+  if (!env_program_) return false;
+  for (auto [program, u] : {std::pair{pencil_program_, &pencil_}, std::pair{lit_program_, &lit_},
+                            std::pair{env_program_, &env_}}) {
     u->table = api.GetUniformLocation(program, "table");
     u->aspect = api.GetUniformLocation(program, "aspect");
     u->centre = api.GetUniformLocation(program, "centre");
     u->scale = api.GetUniformLocation(program, "scale");
     u->l_max = api.GetUniformLocation(program, "l_max");
+    u->tone = api.GetUniformLocation(program, "tone");
   }
+  u_env_sh_ = api.GetUniformLocation(env_program_, "sh");
+  u_env_lmax_ = api.GetUniformLocation(env_program_, "sh_lmax");
+  u_env_from_camera_ = api.GetUniformLocation(env_program_, "env_from_camera");
+  u_env_lit_samples_ = api.GetUniformLocation(env_program_, "lit_samples");
+  u_env_suns_ = api.GetUniformLocation(env_program_, "suns");
+  u_env_sun_dir_ = api.GetUniformLocation(env_program_, "sun_dir");
+  u_env_sun_e_ = api.GetUniformLocation(env_program_, "sun_e");
+  u_env_roughness_ = api.GetUniformLocation(env_program_, "roughness");
+  u_env_eta_ = api.GetUniformLocation(env_program_, "eta");
+  env_texture_ = make_texture(api);
+  env_lit_texture_ = make_texture(api);
   u_samples_ = api.GetUniformLocation(pencil_program_, "samples");
   u_hemispheres_ = api.GetUniformLocation(pencil_program_, "hemispheres");
   u_head_on_ = api.GetUniformLocation(pencil_program_, "head_on");
@@ -163,16 +283,104 @@ void SphereRenderer::upload(const SphereTable& table) {
   set_texture_parameters(gl, GL_LINEAR);
 }
 
-void SphereRenderer::upload(const LitTable& table) {
-  const Api& gl = *api_;
-  lit_samples_ = static_cast<int>(table.samples());
-  lit_peak_ = table.peak_luminance > 0 ? table.peak_luminance : 1;
-  std::vector<float> texels;  // RGBA: B/E0 per channel, then the key γ − 90°
+namespace {
+
+// The lit table's texels: RGBA, B/E0 per channel then the key γ − 90°, rows exact, dipole.
+std::vector<float> lit_texels(const LitTable& table) {
+  std::vector<float> texels;
   texels.reserve(8 * table.samples());
   for (const std::vector<float>* row : {&table.exact_rgb, &table.dipole_rgb})
     for (std::size_t i = 0; i < table.samples(); ++i)
       texels.insert(texels.end(), {(*row)[3 * i], (*row)[3 * i + 1], (*row)[3 * i + 2],
                                    static_cast<float>(table.angle_deg[i] - 90.0)});
+  return texels;
+}
+
+}  // namespace
+
+const char* tone_map_name(ToneMap t) {
+  switch (t) {
+    case ToneMap::drago: return "drago";
+    case ToneMap::aces: return "aces";
+    case ToneMap::linear: return "linear";
+  }
+  return "?";
+}
+
+Vec3 world_from_environment(const Vec3& e) { return {e.y, e.z, e.x}; }
+
+void SphereRenderer::upload(const EnvironmentShading& shading) {
+  const Api& gl = *api_;
+  env_peak_ = shading.peak_luminance > 0 ? shading.peak_luminance : 1;
+  env_lmax_ = shading.lmax;
+  env_suns_.assign(shading.suns.begin(),
+                   shading.suns.begin() + std::min<std::size_t>(8, shading.suns.size()));
+  const int count = (shading.lmax + 1) * (shading.lmax + 1);
+  std::vector<float> texels(shading.sh_rgb[0]);
+  texels.insert(texels.end(), shading.sh_rgb[1].begin(), shading.sh_rgb[1].end());
+  texels.insert(texels.end(), shading.radiance_rgb.begin(), shading.radiance_rgb.end());
+  gl.BindTexture(GL_TEXTURE_2D, env_texture_);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, count, 3, 0, GL_RGB, GL_FLOAT, texels.data());
+  set_texture_parameters(gl, GL_NEAREST);
+  env_lit_samples_ = static_cast<int>(shading.lit.samples());
+  if (env_lit_samples_ > 0) {
+    const std::vector<float> lit = lit_texels(shading.lit);
+    gl.BindTexture(GL_TEXTURE_2D, env_lit_texture_);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, env_lit_samples_, 2, 0, GL_RGBA, GL_FLOAT, lit.data());
+    set_texture_parameters(gl, GL_NEAREST);
+  }
+}
+
+void SphereRenderer::draw_environment(int x, int y, int width, int height, float exposure,
+                                      const SphereCamera& camera, double rotation_deg,
+                                      const Specular& specular) const {
+  begin(env_program_, env_, env_lit_texture_, x, y, width, height, exposure, env_peak_, camera);
+  const Api& gl = *api_;
+  gl.ActiveTexture(GL_TEXTURE1);
+  gl.BindTexture(GL_TEXTURE_2D, env_texture_);
+  gl.Uniform1i(u_env_sh_, 1);
+  gl.ActiveTexture(GL_TEXTURE0);
+  gl.Uniform1i(u_env_lmax_, env_lmax_);
+  gl.Uniform1i(u_env_lit_samples_, env_lit_samples_);
+  // env = Rz(−α) · (environment from world) · (world from camera), columns of the matrix
+  // the images of the camera's axes.
+  const double a = rotation_deg * M_PI / 180, c = std::cos(a), s = std::sin(a);
+  float m[9];
+  const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 w = camera.to_world(axes[k]);
+    const Vec3 e = {w.z, w.x, w.y};  // environment from world (world_from_environment⁻¹)
+    m[3 * k + 0] = static_cast<float>(c * e.x + s * e.y);
+    m[3 * k + 1] = static_cast<float>(-s * e.x + c * e.y);
+    m[3 * k + 2] = static_cast<float>(e.z);
+  }
+  gl.UniformMatrix3fv(u_env_from_camera_, 1, GL_FALSE, m);
+  std::vector<float> dirs, irradiance;
+  for (const EnvironmentSun& sun : env_suns_) {
+    const double th = sun.theta_deg * M_PI / 180, ph = sun.phi_deg * M_PI / 180 + a;
+    const Vec3 d = camera.to_camera(world_from_environment(
+        {std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)}));
+    dirs.insert(dirs.end(), {float(d.x), float(d.y), float(d.z)});
+    irradiance.insert(irradiance.end(), {float(sun.irradiance[0]), float(sun.irradiance[1]),
+                                         float(sun.irradiance[2])});
+  }
+  const int suns = env_lit_samples_ > 0 ? static_cast<int>(env_suns_.size()) : 0;
+  gl.Uniform1i(u_env_suns_, suns);
+  if (suns > 0) {
+    gl.Uniform3fv(u_env_sun_dir_, suns, dirs.data());
+    gl.Uniform3fv(u_env_sun_e_, suns, irradiance.data());
+  }
+  gl.Uniform1f(u_env_roughness_, specular.on ? static_cast<float>(specular.roughness) : -1.0f);
+  gl.Uniform1f(u_env_eta_, static_cast<float>(specular.eta));
+  finish();
+}
+
+void SphereRenderer::upload(const LitTable& table) {
+  const Api& gl = *api_;
+  lit_samples_ = static_cast<int>(table.samples());
+  lit_peak_ = table.peak_luminance > 0 ? table.peak_luminance : 1;
+  const std::vector<float> texels = lit_texels(table);
   gl.BindTexture(GL_TEXTURE_2D, lit_texture_);
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
   gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, lit_samples_, 2, 0, GL_RGBA, GL_FLOAT, texels.data());
@@ -195,6 +403,7 @@ void SphereRenderer::begin(GLuint program, const ViewUniforms& u, GLuint texture
   gl.Uniform2f(u.centre, static_cast<float>(camera.centre[0]), static_cast<float>(camera.centre[1]));
   gl.Uniform1f(u.scale, static_cast<float>(kWorldMax * std::exp2(exposure) / peak_luminance));
   gl.Uniform1f(u.l_max, static_cast<float>(kWorldMax));
+  gl.Uniform1i(u.tone, static_cast<int>(tone_));
 }
 
 void SphereRenderer::finish() const {
@@ -229,12 +438,13 @@ void SphereRenderer::draw_lit(int x, int y, int width, int height, float exposur
 
 void SphereRenderer::destroy() {
   if (!api_) return;
-  for (GLuint* texture : {&pencil_texture_, &lit_texture_})
+  for (GLuint* texture : {&pencil_texture_, &lit_texture_, &env_texture_, &env_lit_texture_})
     if (*texture) api_->DeleteTextures(1, texture);
   if (vao_) api_->DeleteVertexArrays(1, &vao_);
-  for (GLuint* program : {&pencil_program_, &lit_program_})
+  for (GLuint* program : {&pencil_program_, &lit_program_, &env_program_})
     if (*program) api_->DeleteProgram(*program);
-  pencil_texture_ = lit_texture_ = vao_ = pencil_program_ = lit_program_ = 0;
+  pencil_texture_ = lit_texture_ = env_texture_ = env_lit_texture_ = vao_ = 0;
+  pencil_program_ = lit_program_ = env_program_ = 0;
 }
 
 }  // namespace sss::gl

@@ -8,12 +8,34 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "gl/gl_api.h"
 #include "gl/sphere_camera.h"
 #include "sphere_table.h"
 
 namespace sss::gl {
+
+// How world luminance becomes a pixel: Drago et al. 2003 (the default, every golden image),
+// ACES filmic (Narkowicz's 2015 fit) or linear, each after the exposure and normalised so
+// that the peak maps to 1 (Drago: to its L_d,max) at 0 EV, then gamma 2.2.
+enum class ToneMap { drago = 0, aces = 1, linear = 2 };
+const char* tone_map_name(ToneMap t);  // "drago", "aces", "linear"
+
+// The environment view's frame: the environment's +z (up) is the world's +y (up on screen
+// in the home view) and its +x, the centre of a latitude-longitude image, the world's +z
+// (towards the home camera); its +y the world's +x. A rotation turns it about its +z.
+Vec3 world_from_environment(const Vec3& env);
+
+// An optional specular layer on both halves (issue #22): GGX (Walter et al. 2007, Smith
+// shadowing) with the exact unpolarised Fresnel reflectance of the medium's η, for each sun
+// exactly; for the environment's smooth part, its radiance at the mirror direction with
+// band l attenuated by exp(−(α l)²/2), α = roughness² (the GGX lobe's width), times the
+// Fresnel reflectance at n·v. Shown in the units of B (π times the radiance).
+struct Specular {
+  bool on = false;
+  double roughness = 0.3, eta = 1.3;
+};
 
 class SphereRenderer {
  public:
@@ -28,13 +50,19 @@ class SphereRenderer {
   // The sphere lit from `towards_light` (world coordinates, unit).
   void draw_lit(int x, int y, int width, int height, float exposure, const SphereCamera& camera,
                 const Vec3& towards_light) const;
+  // The sphere under an environment turned by `rotation_deg` about its +z.
+  void upload(const EnvironmentShading& shading);
+  void draw_environment(int x, int y, int width, int height, float exposure,
+                        const SphereCamera& camera, double rotation_deg,
+                        const Specular& specular = {}) const;
+  void set_tone_map(ToneMap t) { tone_ = t; }
   void destroy();
   ~SphereRenderer() { destroy(); }
 
  private:
   // What both programs share: the viewport, the camera's framing and the tone mapper.
   struct ViewUniforms {
-    GLint table = -1, aspect = -1, centre = -1, scale = -1, l_max = -1;
+    GLint table = -1, aspect = -1, centre = -1, scale = -1, l_max = -1, tone = -1;
   };
   void begin(GLuint program, const ViewUniforms& u, GLuint texture, int x, int y, int width,
              int height, float exposure, double peak_luminance,
@@ -53,6 +81,15 @@ class SphereRenderer {
   GLint u_lit_samples_ = -1, u_light_ = -1;
   double lit_peak_ = 1;
   int lit_samples_ = 0;
+  GLuint env_program_ = 0, env_texture_ = 0, env_lit_texture_ = 0;
+  ViewUniforms env_;
+  GLint u_env_sh_ = -1, u_env_lmax_ = -1, u_env_from_camera_ = -1, u_env_lit_samples_ = -1,
+        u_env_suns_ = -1, u_env_sun_dir_ = -1, u_env_sun_e_ = -1, u_env_roughness_ = -1,
+        u_env_eta_ = -1;
+  double env_peak_ = 1;
+  int env_lmax_ = 0, env_lit_samples_ = 0;
+  std::vector<EnvironmentSun> env_suns_;
+  ToneMap tone_ = ToneMap::drago;
 };
 
 }  // namespace sss::gl

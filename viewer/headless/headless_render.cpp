@@ -50,6 +50,20 @@ Image render_lit_sphere_headless(const LitTable& table, int width, int height, f
   });
 }
 
+Image render_environment_sphere_headless(const EnvironmentShading& shading, int width, int height,
+                                         float exposure, double rotation_deg, int tone_map,
+                                         bool specular, double roughness, double eta) {
+  return render_with(width, height, [&](const gl::Api&, gl::SphereRenderer& renderer) {
+    renderer.upload(shading);
+    renderer.set_tone_map(static_cast<gl::ToneMap>(tone_map));
+    gl::Specular layer;
+    layer.on = specular;
+    layer.roughness = roughness;
+    layer.eta = eta;
+    renderer.draw_environment(0, 0, width, height, exposure, gl::SphereCamera{}, rotation_deg, layer);
+  });
+}
+
 double lit_frame_milliseconds(const LitTable& table, int width, int height, int frames) {
   std::vector<double> times;
   render_with(width, height, [&](const gl::Api& gl, gl::SphereRenderer& renderer) {

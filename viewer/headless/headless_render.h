@@ -24,6 +24,12 @@ Image render_sphere_headless(const SphereTable& table, int width, int height, fl
 Image render_lit_sphere_headless(const LitTable& table, int width, int height, float exposure,
                                  double light_polar_deg);
 
+// The split sphere under an environment (issue #22) turned `rotation_deg` about its +z,
+// home view, with the tone map and the optional specular layer.
+Image render_environment_sphere_headless(const EnvironmentShading& shading, int width, int height,
+                                         float exposure, double rotation_deg, int tone_map,
+                                         bool specular, double roughness, double eta);
+
 // For the benchmark: `frames` frames of the lit sphere (width × height, headless, whole
 // sphere), the light's polar angle sweeping 0°..180° between frames — a uniform only, the
 // table uploaded once. Each frame ends with glFinish; returns the median frame time in ms.
