@@ -152,21 +152,25 @@ double ring_area_mm2(double radius, double inner, double outer) {
 
 namespace {
 
-// Mean and standard error of the mean over batches of per-photon averages.
 McEstimate over_batches(const McTally& t, const std::vector<double>& sums, double scale) {
-  const int n = t.batches;
-  std::vector<double> means(n);
-  double mean = 0;
-  for (int b = 0; b < n; ++b) {
-    means[b] = t.photons[b] ? scale * sums[b] / double(t.photons[b]) : 0.0;
-    mean += means[b] / n;
-  }
-  double var = 0;
-  for (double m : means) var += (m - mean) * (m - mean);
-  return {mean, std::sqrt(var / (n - 1) / n)};
+  return batch_estimate(t.photons, sums, scale);
 }
 
 }  // namespace
+
+McEstimate batch_estimate(const std::vector<std::uint64_t>& photons,
+                          const std::vector<double>& sums, double scale) {
+  const std::size_t n = photons.size();
+  std::vector<double> means(n);
+  double mean = 0;
+  for (std::size_t b = 0; b < n; ++b) {
+    means[b] = photons[b] ? scale * sums[b] / double(photons[b]) : 0.0;
+    mean += means[b] / double(n);
+  }
+  double var = 0;
+  for (double m : means) var += (m - mean) * (m - mean);
+  return {mean, std::sqrt(var / double(n - 1) / double(n))};
+}
 
 McResult mc_estimate(const McOptions& o, const McTally& t) {
   McResult r;

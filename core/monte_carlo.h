@@ -92,6 +92,11 @@ struct McResult {
   std::string backend;
 };
 
+// Mean and standard error of the mean over batches of per-photon averages: batch b's mean
+// is scale · sums[b]/photons[b].
+McEstimate batch_estimate(const std::vector<std::uint64_t>& photons,
+                          const std::vector<double>& sums, double scale);
+
 // Ring areas on the sphere, 2π R0² (cos θ1 − cos θ2), or the plane, π (ρ2² − ρ1²).
 double ring_area_mm2(double radius_mm, double inner_mm, double outer_mm);
 

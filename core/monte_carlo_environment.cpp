@@ -131,20 +131,6 @@ struct Tally {
   }
 };
 
-McEstimate over_batches(const std::vector<std::uint64_t>& photons, const std::vector<double>& sums,
-                        double scale) {
-  const std::size_t n = photons.size();
-  std::vector<double> means(n);
-  double mean = 0;
-  for (std::size_t b = 0; b < n; ++b) {
-    means[b] = photons[b] ? scale * sums[b] / double(photons[b]) : 0.0;
-    mean += means[b] / double(n);
-  }
-  double var = 0;
-  for (double m : means) var += (m - mean) * (m - mean);
-  return {mean, std::sqrt(var / double(n - 1) / double(n))};
-}
-
 }  // namespace
 
 McEnvironmentResult mc_environment_cpu(const McEnvironmentOptions& options,
@@ -224,13 +210,13 @@ McEnvironmentResult mc_environment_cpu(const McEnvironmentOptions& options,
       const double area = radius * radius * (2 * M_PI / double(w)) * (std::cos(t0) - std::cos(t1));
       std::vector<double> sums(walk.batches);
       for (int b = 0; b < walk.batches; ++b) sums[b] = total.patch[b][j * w + i];
-      out.exitance.push_back(over_batches(total.photons, sums, M_PI * radius * radius / area));
+      out.exitance.push_back(batch_estimate(total.photons, sums, M_PI * radius * radius / area));
     }
   double mean_factor_power = 0;  // Σ E_s + ∫ L dω (signed), for the reflected fraction
   for (double e : sampler.sun_irradiance) mean_factor_power += e;
   if (!options.environment.radiance_sh.empty())
     mean_factor_power += std::sqrt(4 * M_PI) * options.environment.radiance_sh[0][options.channel];
-  out.reflected = over_batches(total.photons, total.reflected, 1 / mean_factor_power);
+  out.reflected = batch_estimate(total.photons, total.reflected, 1 / mean_factor_power);
   for (std::uint64_t n : total.photons) out.photons += n;
   return out;
 }

@@ -15,7 +15,9 @@ bool ExplorerParams::operator==(const ExplorerParams& o) const {
          show_planar == o.show_planar && log_distance == o.log_distance &&
          monte_carlo == o.monte_carlo && sphere_source == o.sphere_source &&
          light_polar_deg == o.light_polar_deg && light_azimuth_deg == o.light_azimuth_deg &&
-         log_terminator == o.log_terminator;
+         log_terminator == o.log_terminator && environment == o.environment &&
+         environment_rotation_deg == o.environment_rotation_deg && tone_map == o.tone_map &&
+         specular == o.specular && roughness == o.roughness;
 }
 
 bool ExplorerParams::same_computation(const ExplorerParams& o) const {
@@ -26,6 +28,12 @@ bool ExplorerParams::same_computation(const ExplorerParams& o) const {
   a.light_polar_deg = o.light_polar_deg;
   a.light_azimuth_deg = o.light_azimuth_deg;
   a.log_terminator = o.log_terminator;
+  a.environment_rotation_deg = o.environment_rotation_deg;
+  a.tone_map = o.tone_map;
+  a.specular = o.specular;
+  a.roughness = o.roughness;
+  if (sphere_source != environment_light && o.sphere_source != environment_light)
+    a.environment = o.environment;  // only the environment view computes it
   return a == o;
 }
 
@@ -33,6 +41,7 @@ bool ExplorerParams::same_physics(const ExplorerParams& o) const {
   ExplorerParams a = *this;
   a.renderer_overlays = o.renderer_overlays;
   a.right_half = o.right_half;
+  a.environment = o.environment;  // the environment's part is recomputed on its own
   return a.same_computation(o);
 }
 

@@ -41,7 +41,7 @@ struct ExplorerParams {
   bool log_distance = false;
   bool monte_carlo = false;           // sample photons for the current parameters
   // The sphere view: the paper's pencil beam, or a distant light (PHYSICS.md §7).
-  enum SphereSource { pencil_beam = 0, distant_light = 1 };
+  enum SphereSource { pencil_beam = 0, distant_light = 1, environment_light = 2 };
   int sphere_source = pencil_beam;
   // Direction towards the light, fixed to the sphere: the polar angle from the home view
   // direction (0: the light sits at the camera, 90: grazing, 180: behind the sphere) and
@@ -49,6 +49,15 @@ struct ExplorerParams {
   float light_polar_deg = 90.0f;
   float light_azimuth_deg = 0.0f;
   bool log_terminator = true;         // the terminator plot's B axis
+  // The environment (issue #22): a built-in spec or a .hdr/.exr path (`sss-explorer env`),
+  // its turn about its +z, and how the sphere under it is shown: the tone map (0 Drago,
+  // 1 ACES, 2 linear) and an optional GGX specular layer. Only the spec is computed; the
+  // rest are uniforms.
+  std::string environment = "rh01:grace";
+  float environment_rotation_deg = 0.0f;
+  int tone_map = 0;
+  bool specular = false;
+  float roughness = 0.3f;
 
   bool operator==(const ExplorerParams& o) const;
   bool operator!=(const ExplorerParams& o) const { return !(*this == o); }

@@ -37,6 +37,25 @@ double lambert_band(int l) {
   return 2 * M_PI * ((l / 2) % 2 ? 1 : -1) * ratio / ((l + 2.0) * (l - 1.0));
 }
 
+BandRatios band_ratios(const std::vector<Medium>& channels, double radius_mm,
+                       const LitOptions& options, int order) {
+  const ZonalCoefficients flat = channel_bands(channels, INFINITY, options, false, order);
+  const ZonalCoefficients exact = channel_bands(channels, radius_mm, options, false, order);
+  const ZonalCoefficients dipole = channel_bands(channels, radius_mm, options, true, order);
+  BandRatios r;
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    r.exact.emplace_back();
+    r.dipole.emplace_back();
+    for (int l = 0; l <= order; ++l) {
+      const double b = flat.beta[c][l];
+      const bool ill = std::fabs(b) < 1e-3 * flat.beta[c][0];
+      r.exact.back().push_back(ill ? NAN : exact.beta[c][l] / b);
+      r.dipole.back().push_back(ill ? NAN : dipole.beta[c][l] / b);
+    }
+  }
+  return r;
+}
+
 BandFactors band_factors(const std::vector<Medium>& channels, const BandFactorSpec& spec) {
   if (spec.model == LutModel::penner)
     throw ParameterError("model", 0, "exact, best or dipole with --sh (penner is not zonal)", "");

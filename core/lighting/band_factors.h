@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "lighting/distant_light.h"
 #include "lighting/preintegrated_lut.h"
 
 namespace sss {
@@ -43,6 +44,16 @@ struct BandFactors {
 // Throws ParameterError naming the bad option (as validate_lut, and order in [0, 64],
 // model not penner).
 BandFactors band_factors(const std::vector<Medium>& channels, const BandFactorSpec& spec);
+
+// One radius for the window's band plot: β_l(R0)/β_l(∞), l ≤ order, per channel, of the
+// exact column (options.model) and of the paper's dipole (both over the flat surface of
+// the same column, lit at R0 = ∞); NaN where |β_l(∞)| < 1e-3 β_0(∞) (the plot leaves those
+// orders out).
+struct BandRatios {
+  std::vector<std::vector<double>> exact, dipole;  // [channel][l]
+};
+BandRatios band_ratios(const std::vector<Medium>& channels, double radius_mm,
+                       const LitOptions& options, int order);
 
 // Lambert's Â_l in closed form: π, 2π/3, then 0 for odd l and
 // 2π (−1)^{l/2−1} l! / ((l + 2)(l − 1) 2^l ((l/2)!)²) for even l.

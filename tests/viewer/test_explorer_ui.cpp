@@ -746,3 +746,38 @@ TEST_CASE("the window's first frame does not wait for the OpenCL probe", "[viewe
   }
   ImGui::DestroyContext(imgui);
 }
+
+TEST_CASE("explorer: the environment computes once; turning it, tone and specular do not",
+          "[viewer][ui][env]") {
+  Harness t;
+  t.app.params.sphere_source = ui::ExplorerParams::environment_light;
+  t.app.params.environment = "sky:40,30";
+  const auto first = t.frames(3);
+  REQUIRE(t.app.shown());
+  REQUIRE(t.app.shown()->has_environment);
+  const ComputeResult& r = *t.app.shown();
+  CHECK(r.environment.suns.size() == 1);
+  CHECK(r.bands.size() == 6);  // exact and dipole per channel
+  // The band plot: l = 0..12; β_0(R0)/β_0(∞) is the sphere's total over the flat one's.
+  REQUIRE(r.bands[0].x.size() == 13);
+  CHECK(r.bands[0].y[0] > 1);  // a sphere returns more than the half-space (less absorbed)
+  const std::uint64_t generation = t.app.requested_generation();
+  t.app.params.environment_rotation_deg = 90;
+  t.app.params.tone_map = 1;
+  t.app.params.specular = true;
+  const auto turned = t.frames(2);
+  CHECK(t.app.requested_generation() == generation);  // uniforms only
+  CHECK(mean_abs_difference(first, turned, t.w, 10, t.h - 250, 280, t.h - 10) > 1.0);
+  // A bad file: the message, and the last good result stays.
+  t.app.params.environment = "/nonexistent/sky.hdr";
+  t.frames(3);
+  CHECK_THAT(t.app.status().error, Catch::Contains("no such file"));
+  CHECK(t.app.shown()->has_environment);
+  CHECK(t.app.shown()->params.environment == "sky:40,30");
+  // A new spec recomputes the environment only, the profiles are kept.
+  t.app.params.environment = "rh01:stpeters";
+  t.frames(3);
+  CHECK(t.app.status().error.empty());
+  CHECK(t.app.shown()->environment.suns.empty());
+  CHECK(t.app.shown()->environment.lmax == 2);
+}

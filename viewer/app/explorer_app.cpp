@@ -129,12 +129,14 @@ void ExplorerApp::request(bool preview) {
   r.preview = preview;
   r.generation = ++generation_;
   r.lit = params.sphere_source == ui::ExplorerParams::distant_light;
+  r.environment = params.sphere_source == ui::ExplorerParams::environment_light;
   const float fb_scale = ImGui::GetIO().DisplayFramebufferScale.x;
   r.sphere_radius_px = std::max(64.0f, sphere_rect_[2] * fb_scale * 0.46f);
   // A change of the renderer models only keeps the exact and dipole results on screen.
   if (shown_ && reusable(*shown_, r)) r.previous = std::make_shared<const ComputeResult>(*shown_);
   requested_ = params;
   requested_lit_ = r.lit;
+  requested_env_ = r.environment;
   status_.computing = true;
   if (worker_) {
     worker_->submit(r);
@@ -385,7 +387,8 @@ void ExplorerApp::build_ui() {
   // and at the end of a drag for the full-accuracy result. The pencil table is always
   // there; the distant light's only once asked for.
   const bool lit_missing =
-      params.sphere_source == ui::ExplorerParams::distant_light && !requested_lit_;
+      (params.sphere_source == ui::ExplorerParams::distant_light && !requested_lit_) ||
+      (params.sphere_source == ui::ExplorerParams::environment_light && !requested_env_);
   const bool changed = !params.same_computation(requested_) || lit_missing;
   if (camera_auto_ && framed_source_ != params.sphere_source) frame_default();
   if (first_ || changed || (was_dragging_ && !c.dragging)) {
@@ -444,6 +447,13 @@ void ExplorerApp::sphere_panel() {
     if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(0)) frame_default();
     if (sphere_held_ && ImGui::IsMouseDown(0) && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0))
       orbit_camera(io.MouseDelta.x, io.MouseDelta.y, vw, vh);
+    if (params.sphere_source == ui::ExplorerParams::environment_light && sphere_held_ &&
+        ImGui::IsMouseDown(1) && io.MouseDelta.x != 0) {  // turn the environment
+      float turn = params.environment_rotation_deg + 180.0f * io.MouseDelta.x / float(vw);
+      while (turn > 180.0f) turn -= 360.0f;
+      while (turn < -180.0f) turn += 360.0f;
+      params.environment_rotation_deg = turn;
+    }
     if (lit && sphere_held_ && ImGui::IsMouseDown(1)) {  // the point under the cursor faces the light
       const gl::Vec3 towards = camera_.to_world(
           gl::SphereCamera::normal_through(camera_.image_point(mx, my, vw, vh)));
@@ -484,10 +494,12 @@ void ExplorerApp::plot_panel() {
   plot_rect_[2] = ImGui::GetWindowSize().x;
   plot_rect_[3] = ImGui::GetWindowSize().y;
   const bool lit = params.sphere_source == ui::ExplorerParams::distant_light;
+  const bool env = params.sphere_source == ui::ExplorerParams::environment_light;
   const float spacing = ImGui::GetStyle().ItemSpacing.x;
-  // With the distant light, the terminator plots stand beside the profiles.
+  // With the distant light the terminator plots stand beside the profiles, with an
+  // environment the band factors.
   const float all_w = ImGui::GetContentRegionAvail().x;
-  const float plot_w = lit ? (all_w - spacing) / 2 : all_w;
+  const float plot_w = lit || env ? (all_w - spacing) / 2 : all_w;
   // The plots leave room for the lines below them, the status wrapped at the window's width
   // (three lines or more with the distant light and renderer models).
   const std::string figure = figure_message_.empty() ? figures_.status() : figure_message_;
@@ -547,6 +559,18 @@ void ExplorerApp::plot_panel() {
                   "angle to the light gamma (deg)", "exact / dipole");
     ImGui::EndGroup();
   }
+  if (env) {
+    ImGui::SameLine();
+    ImGui::BeginGroup();
+    const bool ready = environment_shown();
+    ImGui::TextDisabled(ready ? "band factors beta_l(R0)/beta_l(flat): exact o, dipole [] (dashed)"
+                        : shown_ && !shown_->has_sphere ? "half-space: every band factor is 1"
+                                                        : "environment: computing...");
+    ui::draw_plot("bands", ready ? shown_->bands : none, bands_view_, plot_w,
+                  plot_h - ImGui::GetFrameHeightWithSpacing(), "SH order l",
+                  "beta_l(R0) / beta_l(flat)");
+    ImGui::EndGroup();
+  }
   if (!status_.error.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
     ImGui::TextWrapped("%s (showing the last good result)", status_.error.c_str());
@@ -593,6 +617,7 @@ void ExplorerApp::render(int fb_width, int fb_height) {
     if (!uploaded_) {
       sphere_.upload(shown_->table);
       if (shown_->has_lit) sphere_.upload(shown_->lit_table);
+      if (shown_->has_environment) sphere_.upload(shown_->environment);
       uploaded_ = true;
     }
     gl.Disable(GL_BLEND);
@@ -606,10 +631,21 @@ void ExplorerApp::render(int fb_width, int fb_height) {
     int v[4], panel[4];
     viewport(view_rect_, v);
     viewport(sphere_rect_, panel);
-    if (lit_shown())
+    sphere_.set_tone_map(environment_shown() ? static_cast<gl::ToneMap>(params.tone_map)
+                                             : gl::ToneMap::drago);
+    if (environment_shown()) {
+      gl::Specular layer;
+      layer.on = params.specular;
+      layer.roughness = params.roughness;
+      layer.eta = shown_->params.eta;
+      sphere_.draw_environment(v[0], v[1], v[2], v[3], params.exposure, camera_,
+                               params.environment_rotation_deg, layer);
+    } else if (lit_shown()) {
       sphere_.draw_lit(v[0], v[1], v[2], v[3], params.exposure, camera_, light_direction());
-    else
+    } else {
       sphere_.draw(v[0], v[1], v[2], v[3], params.exposure, camera_);
+    }
+    sphere_.set_tone_map(gl::ToneMap::drago);
     if (mc_sphere_ready_) {  // 0.42 of the side bottom right: no overlap with the 0.72
       const int side = std::min(panel[2], panel[3]), small = int(0.42 * side);
       if (!mc_uploaded_) {

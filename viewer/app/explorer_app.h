@@ -89,6 +89,10 @@ class ExplorerApp {
   bool lit_shown() const {    // the distant light is selected and computed
     return params.sphere_source == ui::ExplorerParams::distant_light && shown_ && shown_->has_lit;
   }
+  bool environment_shown() const {  // the environment is selected and computed
+    return params.sphere_source == ui::ExplorerParams::environment_light && shown_ &&
+           shown_->has_environment;
+  }
 
   const gl::Api* api_ = nullptr;
   gl::SphereRenderer sphere_;
@@ -114,6 +118,8 @@ class ExplorerApp {
   std::uint64_t generation_ = 0;
   ui::ExplorerParams requested_;
   bool requested_lit_ = false;  // the last request asked for the distant light too
+  bool requested_env_ = false;  // ... and for the environment
+  ui::PlotView bands_view_;
   bool was_dragging_ = false, first_ = true, uploaded_ = false;
   gl::SphereCamera camera_;
   bool camera_auto_ = true;     // the user has not moved the camera since the last reset

@@ -8,6 +8,8 @@
 
 #include <imgui.h>
 
+#include "environment_file.h"
+#include "lighting/band_factors.h"
 #include "materials.h"
 #include "opencl_series.h"
 #include "parameter_error.h"
@@ -77,6 +79,40 @@ void lit_series(bool rgb, const SphereModel& model, ComputeResult& r) {
     r.terminator.push_back(std::move(dipole));
     r.terminator.push_back(std::move(local));
     r.terminator_ratio.push_back(std::move(ratio));
+  }
+}
+
+// The environment view: the shading the renderer draws, and β_l(R0)/β_l(∞) against l per
+// channel (exact solid, the paper's dipole dashed), l ≤ 12. A bad spec or file throws
+// EnvironmentError, which the window shows keeping the last good result.
+void environment_view(const std::vector<Medium>& media, double radius, const ui::ExplorerParams& p,
+                      bool preview, const std::atomic<bool>* cancel, SeriesSummer* summer,
+                      ComputeResult& r) {
+  LitOptions options;
+  options.cancel = cancel;
+  options.model = p.model;
+  options.model.single_scattering = false;
+  if (preview) {
+    options.tolerance = 1e-5;
+    options.refine_dipole_shadow = false;
+    options.beam_max_terms = 128;
+  }
+  std::vector<Medium> rgb = media;
+  while (rgb.size() < 3) rgb.push_back(rgb[0]);
+  r.environment = make_environment_shading(rgb, radius, load_environment(p.environment), options, summer);
+  constexpr int kOrders = 12;
+  const BandRatios b = band_ratios(media, radius, options, kOrders);
+  std::vector<double> orders;
+  for (int l = 0; l <= kOrders; ++l) orders.push_back(l);
+  for (std::size_t c = 0; c < media.size(); ++c) {
+    const std::string name = channel_name(c, p.rgb);
+    const unsigned col = colour(int(c), p.rgb);
+    ui::PlotSeries exact{exact_label(p.model, name), col, false, orders, b.exact[c]};
+    ui::PlotSeries dipole{"dipole " + name, col, true, orders, b.dipole[c]};
+    exact.marker = ui::PlotMarker::circle;
+    dipole.marker = ui::PlotMarker::square;
+    r.bands.push_back(std::move(exact));
+    r.bands.push_back(std::move(dipole));
   }
 }
 
@@ -242,6 +278,18 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
       lit_series(p.rgb, p.model, r);
       lit_ms = since_ms(lit_start);
     }
+    double env_ms = 0;
+    if (request.environment && r.has_sphere) {
+      const auto env_start = std::chrono::steady_clock::now();
+      if (kept && kept->has_environment && kept->params.environment == p.environment) {
+        r.environment = kept->environment;
+        r.bands = kept->bands;
+      } else {
+        environment_view(media, radius, p, request.preview, cancel, series_summer(), r);
+      }
+      r.has_environment = true;
+      env_ms = since_ms(env_start);
+    }
     // The renderer models shown, and only those, taken over where the result on screen
     // has them. The pencil columns are cheap. The lit ones (a 2-D integral per angle, tens
     // of ms for pbd and the directional dipole) wait for the full result, and before each
@@ -310,6 +358,11 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
       if (r.renderer_pending)
         r.summary += (request.preview ? "; under the light after the drag: "
                                       : "; computing under the light: ") + pending + progress;
+      if (r.has_environment) {
+        std::snprintf(text, sizeof text, "; environment: SH to l=%d, %zu sun(s), %.1f ms",
+                      r.environment.lmax, r.environment.suns.size(), env_ms);
+        r.summary += text;
+      }
       if (r.has_sphere) r.summary += "; right half: " + ui::right_half_name(p);
       if (table_below) {
         std::snprintf(text, sizeof text,

@@ -27,6 +27,8 @@ struct ComputeRequest {
   double sphere_radius_px = 236;   // the sphere's radius on screen, at zoom 1
   // Also the sphere under a distant light and the terminator plot (PHYSICS.md §7).
   bool lit = false;
+  // Also the sphere under params.environment and the band-factor plot (issue #22).
+  bool environment = false;
   std::uint64_t generation = 0;
   // The result on screen, when its physics is this request's (same_physics, the same
   // preview flag): what it holds is taken over and only what is missing is computed (a
@@ -49,6 +51,11 @@ struct ComputeResult {
   std::vector<LitProfile> lit;
   LitTable lit_table;
   std::vector<ui::PlotSeries> terminator, terminator_ratio;
+  // When the request asked for the environment (finite radius only): the shading the sphere
+  // renderer draws and the plot of β_l(R0)/β_l(∞) per channel, exact and dipole.
+  bool has_environment = false;
+  EnvironmentShading environment;
+  std::vector<ui::PlotSeries> bands;
   // The renderer models the scene shows (params.renderer_overlays and params.right_half),
   // no others: per column the curves' values (overlays) and, with the distant light, B/E0
   // at the lit table's angles; the overlays' plot curves, one colour per column.

@@ -31,14 +31,17 @@ SYNOPSIS
                             [--exposure EV] [--light THETA] [--backend cpu|opencl]
                             [--precision double|float] [--device N]
                             [--source point|beam] [--boundary extrapolated|robin]
+                            [--env SPEC [--env-rotation DEG]]
 
 DESCRIPTION
     Runs the explorer's own panels and renderers offscreen through OSMesa for a few
     frames, computing synchronously, and writes the window as it would appear. Options
     as for `render`; with --light the sphere view is in its distant-light mode (the light
     THETA degrees from the view direction, towards the top) and the terminator plots
-    stand beside the profiles. --source and --boundary choose the exact model as for
-    `profile` (the window's Model panel).
+    stand beside the profiles; with --env SPEC [--env-rotation DEG] it is in its
+    environment mode (the specs of `sss-explorer env`) with the band-factor plot beside
+    them. --source and --boundary choose the exact model as for `profile` (the window's
+    Model panel).
 )";
 
 const char* const kRenderHelp = R"(NAME
@@ -196,7 +199,7 @@ const std::vector<std::string> kSceneOptions = {"material", "sigma-s",   "sigma-
 int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded("screenshot", err, [&] {
     std::vector<std::string> options = kSceneOptions;
-    options.insert(options.end(), {"source", "boundary"});
+    options.insert(options.end(), {"source", "boundary", "env", "env-rotation", "sh-order"});
     const Arguments a(args, options, {"help"});
     if (a.has("help")) {
       out << kScreenshotHelp;
@@ -225,6 +228,13 @@ int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std:
       p.sphere_source = ui::ExplorerParams::distant_light;
       p.light_polar_deg = static_cast<float>(*sc.light_polar_deg);
       p.light_azimuth_deg = 0;  // towards the top of the (home) view
+    }
+    if (a.has("env")) {
+      if (sc.light_polar_deg) throw UsageError("give --light or --env, not both");
+      const ResolvedEnvironment env = resolve_environment(a);  // a bad spec: exit 2
+      p.sphere_source = ui::ExplorerParams::environment_light;
+      p.environment = env.spec;
+      p.environment_rotation_deg = static_cast<float>(env.rotation_deg);
     }
     const Image image = screenshot_headless(p, static_cast<int>(sc.width), static_cast<int>(sc.height));
     if (!write_png(sc.path, image.width, image.height, image.rgba)) {
