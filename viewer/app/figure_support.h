@@ -25,5 +25,6 @@ Figure terminator_figure(const FigureRequest& request);
 Figure lit_spheres_figure(const FigureRequest& request);
 Figure preintegrated_lut_figure(const FigureRequest& request);
 Figure model_scoreboard_figure(const FigureRequest& request);
+Figure environment_figure(const FigureRequest& request);
 
 }  // namespace sss

@@ -545,7 +545,7 @@ const std::vector<std::string>& figure_names() {
                                                  "curvature-map",  "radius-threshold",
                                                  "mc-validation",  "terminator",
                                                  "lit-spheres",    "preintegrated-lut",
-                                                 "model-scoreboard"};
+                                                 "model-scoreboard", "environment"};
   return names;
 }
 
@@ -561,6 +561,7 @@ Figure make_figure(const FigureRequest& r) {
   if (r.name == "lit-spheres") return lit_spheres_figure(r);
   if (r.name == "preintegrated-lut") return preintegrated_lut_figure(r);
   if (r.name == "model-scoreboard") return model_scoreboard_figure(r);
+  if (r.name == "environment") return environment_figure(r);
   throw std::invalid_argument("unknown figure '" + r.name + "'");
 }
 

@@ -73,6 +73,15 @@ FIGURES
                       standard error is below F. Minutes.
                       options: --photons N (default 1e6 per case and light) --seed K
                                --max-rel-stderr F (default 0.05)
+    environment       Skin1 red on a sphere of radius --radius R (default 10 mm) under
+                      RH01's Grace Cathedral, Eucalyptus Grove and St. Peter's and a
+                      sun over a sky (sky:40,30): the paper's exact model, the best
+                      model (beam/robin), the dipole, `local` and wrap shading over
+                      `mc --light environment`, patch by patch (16 x 8 patches of
+                      normals), where the simulation's relative standard error is below
+                      F. Seconds.
+                      options: --photons N (default 1e6 per environment) --seed K
+                               --max-rel-stderr F (default 0.05) --radius R
     all               every figure above, with its defaults and the options that apply
 
     Every figure writes DIR/NAME.png, DIR/NAME.csv (its data; '#' lines give the
@@ -97,6 +106,7 @@ const std::map<std::string, std::set<std::string>> kFigureOptions = {
     {"lit-spheres", {"radius", "exposure"}},
     {"preintegrated-lut", {}},
     {"model-scoreboard", {"photons", "seed", "max-rel-stderr"}},
+    {"environment", {"photons", "seed", "max-rel-stderr", "radius"}},
 };
 
 const std::map<std::string, std::string> kWhatItShows = {
@@ -133,6 +143,10 @@ const std::map<std::string, std::string> kWhatItShows = {
      "diffusion, the directional dipole), each against photon transport ring by ring, under a "
      "pencil beam and a distant light, for the paper's medium, Skin1, Marble and Potato, on "
      "spheres and on the half-space."},
+    {"environment",
+     "The sphere under real lighting: Skin1 red at R0 = 10 mm in RH01's three environments "
+     "and under a sun over a sky, the paper's exact model, the best model (beam/robin), the "
+     "dipole, the flat surface and wrap shading, each over photon transport patch by patch."},
 };
 
 std::string figure_list() {
@@ -228,8 +242,13 @@ FigureRequest request_for(const std::string& name, const Arguments& a, bool all)
   } else if (name == "radius-threshold") {
     r.distance_mm = a.number("distance").value_or(2);
     r.fraction = a.number("fraction").value_or(0.05);
-  } else {  // mc-validation, terminator, model-scoreboard
+  } else {  // mc-validation, terminator, model-scoreboard, environment
     if (name == "terminator") paper_medium();
+    if (name == "environment") {
+      r.sphere_radius_mm = a.number("radius").value_or(10);
+      validate_radius(find_material("Skin1")->channel(0), r.sphere_radius_mm);
+      if (std::isinf(r.sphere_radius_mm)) throw UsageError("--radius: the environment figure needs a sphere");
+    }
     const double photons = a.number("photons").value_or(1e6);
     if (!(photons >= 1e3 && photons <= 1e9 && photons == std::floor(photons)))
       throw ParameterError("photons", photons, "whole numbers in [1e3, 1e9]", "");
@@ -237,7 +256,7 @@ FigureRequest request_for(const std::string& name, const Arguments& a, bool all)
     const long long seed = a.integer("seed").value_or(1);
     if (seed < 0) throw ParameterError("seed", double(seed), "[0, 2^63)", "");
     r.seed = std::uint64_t(seed);
-    if (name == "model-scoreboard") {
+    if (name == "model-scoreboard" || name == "environment") {
       r.max_rel_stderr = a.number("max-rel-stderr").value_or(0.05);
       require_in_range("max-rel-stderr", r.max_rel_stderr, 1e-4, 1, "");
     }
