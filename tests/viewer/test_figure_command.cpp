@@ -353,3 +353,28 @@ TEST_CASE("figure model-scoreboard: every case, light and model, and its own REA
                        Catch::Contains("curvature effect") &&
                        Catch::Contains("Regenerate: `sss-explorer figure model-scoreboard"));
 }
+
+TEST_CASE("figure NAME --readme replaces only its own subsection of the figures section",
+          "[cli][figure][env]") {
+  const std::string dir = std::string(SSS_TEST_OUTPUT_DIR) + "/figure_merge";
+  const std::string readme = dir + "/README.md";
+  std::filesystem::create_directories(dir);
+  std::ofstream(readme) << "# t\n\n<!-- figures:begin -->\n### paper-profiles\n\nkept\n\n"
+                           "### environment\n\nold\n\n### terminator\n\nkept too\n\n"
+                           "<!-- figures:end -->\ntail\n";
+  std::ostringstream out, err;
+  const int status = sss::cli::run({"figure", "environment", "--photons", "2000", "--out", dir,
+                                    "--readme", readme},
+                                   out, err);
+  INFO(err.str());
+  REQUIRE(status == 0);
+  std::ifstream in(readme);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  CHECK_THAT(s, Catch::Contains("### paper-profiles\n\nkept\n\n### environment\n"));
+  CHECK_THAT(s, Catch::Contains("### terminator\n\nkept too"));
+  CHECK(s.find("\nold\n") == std::string::npos);
+  CHECK_THAT(s, Catch::Contains("rh01:grace"));
+  CHECK_THAT(s, Catch::EndsWith("<!-- figures:end -->\ntail\n"));
+}

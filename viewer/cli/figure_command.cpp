@@ -264,6 +264,27 @@ FigureRequest request_for(const std::string& name, const Arguments& a, bool all)
   return r;
 }
 
+// One figure's "### NAME" subsection put in place of its old one in the README's figures
+// section (or appended), the other figures' kept: what `figure NAME --readme` writes.
+std::string merged_figures_section(const std::string& readme, const std::string& name,
+                                   const std::string& subsection) {
+  std::ifstream in(readme);
+  std::stringstream all;
+  all << in.rdbuf();
+  const std::string text = all.str(), begin = "<!-- figures:begin -->", end = "<!-- figures:end -->";
+  const std::size_t b = text.find(begin), e = text.find(end);
+  if (b == std::string::npos || e == std::string::npos || e < b) return subsection;
+  std::string body = text.substr(b + begin.size(), e - b - begin.size());
+  while (!body.empty() && body.front() == '\n') body.erase(body.begin());
+  const std::string heading = "### " + name + "\n";
+  const std::size_t at = body.rfind(heading, 0) == 0 ? 0 : body.find("\n" + heading);
+  if (at == std::string::npos) return body + subsection;
+  const std::size_t start = at == 0 ? 0 : at + 1;
+  std::size_t next = body.find("\n### ", start + heading.size());
+  next = next == std::string::npos ? body.size() : next + 1;
+  return body.substr(0, start) + subsection + body.substr(next);
+}
+
 // The command that regenerates one figure: this command line with the figure's name in
 // place of NAME (or 'all') and without --readme.
 std::string command_for(const std::string& name, const std::vector<std::string>& args) {
@@ -353,7 +374,10 @@ int run_figure(const std::vector<std::string>& args, std::ostream& out, std::ost
           body.replace(at, 10, relative);
         return body;
       };
-      if (figures_section) rewrite_readme_section(*readme, "figures", with_paths(section.str()));
+      if (figures_section)
+        rewrite_readme_section(*readme, "figures",
+                               all ? with_paths(section.str())
+                                   : merged_figures_section(*readme, name, with_paths(section.str())));
       for (const auto& [section_name, body] : own_sections)
         rewrite_readme_section(*readme, section_name, with_paths(body));
     }
