@@ -42,6 +42,8 @@
 #include "monte_carlo.h"
 #include <thread>
 #include "readme_section.h"
+#include "lighting/environment.h"
+#include "lighting/environment_response.h"
 #include "dipole.h"
 #include "geometry.h"
 #include "renderer/renderer_models.h"
@@ -545,6 +547,74 @@ std::string lit_table(int runs) {
   return md.str();
 }
 
+// Issue #22: what the environment costs beside the distant light's table it builds on
+// (baseline, same process): the window's shading (SH projection of lit's columns plus the
+// suns' lit table), env's map of normals, an image's SH projection, and frames.
+std::string environment_table(int runs) {
+  const sss::Material& skin = *sss::find_material("Skin1");
+  std::vector<sss::Medium> rgb;
+  for (int c = 0; c < 3; ++c) rgb.push_back(skin.channel(c));
+  // A 512 × 256 image: a gradient sky and a sun disk 0.8° across (the image's centre, 40°
+  // up), built in memory.
+  sss::LatLongImage image;
+  image.width = 512;
+  image.height = 256;
+  for (std::size_t j = 0; j < image.height; ++j)
+    for (std::size_t i = 0; i < image.width; ++i) {
+      const double th = (j + 0.5) * M_PI / image.height, ph = -M_PI + (i + 0.5) * 2 * M_PI / image.width;
+      const double z = std::cos(th), c = std::sin(th) * std::cos(ph) * std::sin(0.872665) + z * std::cos(0.872665);
+      const float v = z > 0 ? float(0.3 * (1 + 2 * z) / 3) : 0.04f;
+      const bool sun = c > std::cos(0.8 * M_PI / 180);
+      for (float k : {1.0f, 1.4f, 2.2f}) image.rgb.push_back(sun ? 3000.0f : v * k);
+    }
+  std::ostringstream md;
+  md << "Skin1 RGB, the paper's model, CPU, medians of " << runs
+     << " (the frames: 41, headless OSMesa on llvmpipe, the environment turning between "
+        "frames). *× lit table*: over building the distant light's table at the same radius in "
+        "the same process (`make_lit_table`, the window's distant-light cost).\n\n"
+        "| what | R0 (mm) | environment | median (ms) | × lit table |\n|---|---:|---|---:|---:|\n";
+  char line[256];
+  for (double radius : {10.0, 100.0}) {
+    const double lit = median_seconds(runs, [&] { sss::make_lit_table(rgb, radius); });
+    std::snprintf(line, sizeof line, "| lit table (baseline) | %g | – | %.2f | 1 |\n", radius, 1e3 * lit);
+    md << line;
+    for (const char* spec : {"rh01:grace", "sky:40,30"}) {
+      const sss::Environment env = sss::parse_environment_spec(spec);
+      const double t = median_seconds(runs, [&] { sss::make_environment_shading(rgb, radius, env); });
+      std::snprintf(line, sizeof line, "| window shading | %g | %s | %.2f | %.1f |\n", radius, spec,
+                    1e3 * t, t / lit);
+      md << line;
+      const sss::ZonalColumnsFn columns = [&](const std::vector<double>& angles) {
+        const sss::LitProfile p = sss::lit_profiles({rgb[0]}, radius, angles).front();
+        sss::ZonalColumns z;
+        z.names = {"exact", "dipole", "local"};
+        z.values = {p.exact, p.dipole, p.local};
+        z.errors = {p.exact_error, std::vector<double>(angles.size(), 0.0),
+                    std::vector<double>(angles.size(), 0.0)};
+        return z;
+      };
+      const double m = median_seconds(runs, [&] { sss::environment_map(env, 0, columns, 128, 64); });
+      std::snprintf(line, sizeof line, "| env map 128 × 64, red | %g | %s | %.2f | %.1f |\n", radius,
+                    spec, 1e3 * m, m / lit);
+      md << line;
+    }
+  }
+  const double project = median_seconds(std::max(3, runs / 3), [&] { sss::image_environment(image, "bench"); });
+  std::snprintf(line, sizeof line, "| SH projection of a 512 × 256 image to l = 24 | – | image | %.1f | – |\n",
+                1e3 * project);
+  md << line;
+  for (const char* spec : {"rh01:grace", "sky:40,30"}) {
+    const sss::EnvironmentShading shading =
+        sss::make_environment_shading(rgb, 10.0, sss::parse_environment_spec(spec));
+    std::snprintf(line, sizeof line,
+                  "| frame 256 × 256 / 512 × 512 (diffuse SH to l = %d of %d) | 10 | %s | %.1f / %.1f | – |\n",
+                  shading.diffuse_lmax, shading.lmax, spec, sss::environment_frame_milliseconds(shading, 256, 256, 41),
+                  sss::environment_frame_milliseconds(shading, 512, 512, 41));
+    md << line;
+  }
+  return md.str();
+}
+
 // Samples not above their error bound whose bound exceeds `floor` of the largest value: the
 // ones that would be visible and are drawn black (issue #20 item 7 resolves to 1e-10).
 std::size_t unresolved_above(const std::vector<double>& value, const std::vector<double>& error,
@@ -872,7 +942,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: sss-bench [--runs N] [--only SECTION,...] [--readme README.md]\n"
                    "sections: process-bench core-bench core-accuracy opencl-bench ui-latency "
-                   "mc-bench lit-bench window-lit renderer-lit lit-accuracy model-bench renderer-bench\n");
+                   "mc-bench lit-bench window-lit renderer-lit lit-accuracy model-bench renderer-bench "
+                   "environment-bench\n");
       return 2;
     }
   }
@@ -892,6 +963,7 @@ int main(int argc, char** argv) {
       {"lit-accuracy", [&] { return lit_accuracy_table(); }},
       {"model-bench", [&] { return model_table(third); }},
       {"renderer-bench", [&] { return renderer_table(third); }},
+      {"environment-bench", [&] { return environment_table(third); }},
   };
   std::vector<std::pair<std::string, std::string>> done;
   for (const auto& [name, table] : sections) {

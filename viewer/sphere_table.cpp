@@ -155,6 +155,7 @@ EnvironmentShading make_environment_shading(const std::vector<Medium>& rgb, doub
             s.sh_rgb[row][3 * sh_index(l, m) + c] =
                 static_cast<float>(z.beta[3 * row + c][l] * env.radiance_sh[sh_index(l, m)][c]);
   }
+  s.diffuse_lmax = env.lmax;
   for (int j = 0; j < 32; ++j)
     for (int i = 0; i < 64; ++i) {
       const double theta = (j + 0.5) * M_PI / 32, phi = -M_PI + (i + 0.5) * 2 * M_PI / 64;
@@ -165,13 +166,27 @@ EnvironmentShading make_environment_shading(const std::vector<Medium>& rgb, doub
             std::max(s.peak_luminance, 0.2126 * v[0] + 0.7152 * v[1] + 0.0722 * v[2]);
       }
     }
+  // The bands' rms response, from the top down: cut where what is left is invisible.
+  double rest = 0;
+  for (int l = env.lmax; l > 0; --l) {
+    double band = 0;
+    for (int row = 0; row < 2; ++row)
+      for (int c = 0; c < 3; ++c) {
+        double power = 0;
+        for (int m = -l; m <= l; ++m) power += std::pow(s.sh_rgb[row][3 * sh_index(l, m) + c], 2);
+        band = std::max(band, std::sqrt(power / (4 * M_PI)));
+      }
+    rest += band;
+    if (rest > 1e-4 * s.peak_luminance) break;
+    s.diffuse_lmax = l - 1;
+  }
   return s;
 }
 
 Rgb shade_environment(const EnvironmentShading& s, int row, double x, double y, double z) {
   Rgb out{};
   std::vector<double> basis;
-  real_sh(s.lmax, x, y, z, basis);
+  real_sh(s.diffuse_lmax, x, y, z, basis);
   for (std::size_t k = 0; k < basis.size(); ++k)
     for (int c = 0; c < 3; ++c) out[c] += s.sh_rgb[row][3 * k + c] * basis[k];
   const std::vector<float>& table = row == 0 ? s.lit.exact_rgb : s.lit.dipole_rgb;

@@ -77,6 +77,11 @@ LitTable make_lit_table(const std::vector<Medium>& rgb, double radius_mm,
 // the paper's dipole, and the suns looked up in a LitTable, both in the environment's frame.
 struct EnvironmentShading {
   int lmax = 0;
+  // The orders the diffuse response needs: the smallest L with the bands above it, summed
+  // (|β_l| times the band's rms radiance), below 1e-4 of the peak (the display resolves
+  // ~4e-3): β_l falls fast, so a smooth environment's l ≤ 24 needs a few orders. The
+  // specular layer reads the radiance to lmax.
+  int diffuse_lmax = 0;
   std::vector<float> sh_rgb[2];  // [row]: sh_count(lmax) × 3, β_l L_lm (l of the index)
   std::vector<float> radiance_rgb;  // sh_count(lmax) × 3: L_lm itself (the specular layer)
   LitTable lit;                  // B/E0 for the suns (empty when there are none)

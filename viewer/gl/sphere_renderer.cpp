@@ -121,7 +121,8 @@ vec3 shade(vec2 q, float r2) {
 // optional specular layer.
 const char* const kEnvMain = R"(
 uniform sampler2D sh;
-uniform int sh_lmax;
+uniform int sh_lmax;       // the specular layer's orders (the radiance)
+uniform int diffuse_lmax;  // the diffuse response's (EnvironmentShading::diffuse_lmax)
 uniform mat3 env_from_camera;
 uniform int lit_samples;
 uniform int suns;
@@ -140,11 +141,11 @@ vec3 lit_lookup(vec3 n, vec3 l, int row) {
   float f = b.a > a.a ? clamp((past - a.a) / (b.a - a.a), 0.0, 1.0) : 0.0;
   return mix(a.rgb, b.rgb, f);
 }
-// Σ_lm att_l c_lm Y_lm(d), att_l = exp(−(w l)²/2).
-vec3 sh_sum(vec3 d, int row, float w) {
+// Σ_lm att_l c_lm Y_lm(d) for l ≤ lmax, att_l = exp(−(w l)²/2).
+vec3 sh_sum(vec3 d, int row, float w, int lmax) {
   vec3 sum = vec3(0.0);
   float pmm = 0.28209479177387814, re = 1.0, im = 0.0;
-  for (int m = 0; m <= sh_lmax; ++m) {
+  for (int m = 0; m <= lmax; ++m) {
     if (m > 0) {
       pmm *= sqrt((2.0 * float(m) + 1.0) / (2.0 * float(m)));
       float r = re * d.x - im * d.y;
@@ -152,7 +153,7 @@ vec3 sh_sum(vec3 d, int row, float w) {
       re = r;
     }
     float prev = 0.0, pl = pmm;
-    for (int l = m; l <= sh_lmax; ++l) {
+    for (int l = m; l <= lmax; ++l) {
       float fl = float(l), fm = float(m);
       if (l == m + 1) {
         prev = pl;
@@ -188,7 +189,7 @@ float smith_g1(float c, float a2) { return 2.0 * c / (c + sqrt(a2 + (1.0 - a2) *
 vec3 shade(vec2 q, float r2) {
   vec3 n = vec3(q, sqrt(1.0 - r2));
   int row = p.x < 0.0 ? 0 : 1;
-  vec3 out_rgb = sh_sum(env_from_camera * n, row, 0.0);
+  vec3 out_rgb = sh_sum(env_from_camera * n, row, 0.0, diffuse_lmax);
   for (int s = 0; s < suns; ++s) out_rgb += sun_e[s] * lit_lookup(n, sun_dir[s], row);
   if (roughness >= 0.0) {
     vec3 v = vec3(0.0, 0.0, 1.0);
@@ -204,7 +205,7 @@ vec3 shade(vec2 q, float r2) {
       out_rgb += 3.141592653589793 * sun_e[s] * d * g * fresnel(max(dot(v, h), 0.0)) / (4.0 * nv);
     }
     vec3 r = reflect(-v, n);
-    out_rgb += 3.141592653589793 * fresnel(nv) * max(sh_sum(env_from_camera * r, 2, alpha), vec3(0.0));
+    out_rgb += 3.141592653589793 * fresnel(nv) * max(sh_sum(env_from_camera * r, 2, alpha, sh_lmax), vec3(0.0));
   }
   return out_rgb;
 }
@@ -249,6 +250,7 @@ bool SphereRenderer::init(const Api& api, std::string* error) {
   }
   u_env_sh_ = api.GetUniformLocation(env_program_, "sh");
   u_env_lmax_ = api.GetUniformLocation(env_program_, "sh_lmax");
+  u_env_diffuse_lmax_ = api.GetUniformLocation(env_program_, "diffuse_lmax");
   u_env_from_camera_ = api.GetUniformLocation(env_program_, "env_from_camera");
   u_env_lit_samples_ = api.GetUniformLocation(env_program_, "lit_samples");
   u_env_suns_ = api.GetUniformLocation(env_program_, "suns");
@@ -313,6 +315,7 @@ void SphereRenderer::upload(const EnvironmentShading& shading) {
   const Api& gl = *api_;
   env_peak_ = shading.peak_luminance > 0 ? shading.peak_luminance : 1;
   env_lmax_ = shading.lmax;
+  env_diffuse_lmax_ = shading.diffuse_lmax;
   env_suns_.assign(shading.suns.begin(),
                    shading.suns.begin() + std::min<std::size_t>(8, shading.suns.size()));
   const int count = (shading.lmax + 1) * (shading.lmax + 1);
@@ -342,6 +345,7 @@ void SphereRenderer::draw_environment(int x, int y, int width, int height, float
   gl.Uniform1i(u_env_sh_, 1);
   gl.ActiveTexture(GL_TEXTURE0);
   gl.Uniform1i(u_env_lmax_, env_lmax_);
+  gl.Uniform1i(u_env_diffuse_lmax_, env_diffuse_lmax_);
   gl.Uniform1i(u_env_lit_samples_, env_lit_samples_);
   // env = Rz(−α) · (environment from world) · (world from camera), columns of the matrix
   // the images of the camera's axes.

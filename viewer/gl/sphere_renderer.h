@@ -85,9 +85,9 @@ class SphereRenderer {
   ViewUniforms env_;
   GLint u_env_sh_ = -1, u_env_lmax_ = -1, u_env_from_camera_ = -1, u_env_lit_samples_ = -1,
         u_env_suns_ = -1, u_env_sun_dir_ = -1, u_env_sun_e_ = -1, u_env_roughness_ = -1,
-        u_env_eta_ = -1;
+        u_env_eta_ = -1, u_env_diffuse_lmax_ = -1;
   double env_peak_ = 1;
-  int env_lmax_ = 0, env_lit_samples_ = 0;
+  int env_lmax_ = 0, env_diffuse_lmax_ = 0, env_lit_samples_ = 0;
   std::vector<EnvironmentSun> env_suns_;
   ToneMap tone_ = ToneMap::drago;
 };

@@ -64,6 +64,34 @@ Image render_environment_sphere_headless(const EnvironmentShading& shading, int 
   });
 }
 
+namespace {
+
+double median_ms(std::vector<double> times) {
+  std::sort(times.begin(), times.end());
+  const std::size_t n = times.size();
+  return n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+}
+
+}  // namespace
+
+double environment_frame_milliseconds(const EnvironmentShading& shading, int width, int height,
+                                      int frames) {
+  std::vector<double> times;
+  render_with(width, height, [&](const gl::Api& gl, gl::SphereRenderer& renderer) {
+    renderer.upload(shading);
+    for (int f = 0; f < std::max(frames, 1); ++f) {
+      const auto start = std::chrono::steady_clock::now();
+      gl.Clear(GL_COLOR_BUFFER_BIT);
+      renderer.draw_environment(0, 0, width, height, 0.0f, gl::SphereCamera{},
+                                360.0 * f / std::max(frames, 1));
+      gl.Finish();
+      times.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * 1e3);
+    }
+  });
+  return median_ms(times);
+}
+
 double lit_frame_milliseconds(const LitTable& table, int width, int height, int frames) {
   std::vector<double> times;
   render_with(width, height, [&](const gl::Api& gl, gl::SphereRenderer& renderer) {
@@ -79,9 +107,7 @@ double lit_frame_milliseconds(const LitTable& table, int width, int height, int 
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() * 1e3);
     }
   });
-  std::sort(times.begin(), times.end());
-  const std::size_t n = times.size();
-  return n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+  return median_ms(times);
 }
 
 }  // namespace sss

@@ -30,6 +30,11 @@ Image render_environment_sphere_headless(const EnvironmentShading& shading, int 
                                          float exposure, double rotation_deg, int tone_map,
                                          bool specular, double roughness, double eta);
 
+// For the benchmark: `frames` frames of the sphere under the environment, turning between
+// frames (a uniform only); the median frame time in ms.
+double environment_frame_milliseconds(const EnvironmentShading& shading, int width, int height,
+                                      int frames);
+
 // For the benchmark: `frames` frames of the lit sphere (width × height, headless, whole
 // sphere), the light's polar angle sweeping 0°..180° between frames — a uniform only, the
 // table uploaded once. Each frame ends with glFinish; returns the median frame time in ms.
