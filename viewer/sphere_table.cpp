@@ -121,13 +121,34 @@ LitTable make_lit_table(const std::vector<Medium>& rgb, double radius_mm,
 
 EnvironmentShading make_environment_shading(const std::vector<Medium>& rgb, double radius_mm,
                                             const Environment& env, const LitOptions& options,
-                                            SeriesSummer* summer) {
+                                            SeriesSummer* summer,
+                                            const std::optional<RendererColumn>& right,
+                                            double renderer_tolerance) {
   require_finite_radius(radius_mm);
   EnvironmentShading s;
   s.lmax = env.lmax;
   s.suns = env.suns;
   s.description = env.description;
-  if (!env.suns.empty()) s.lit = make_lit_table(rgb, radius_mm, options, summer);
+  LitColumnOptions lo;
+  lo.tolerance = renderer_tolerance;
+  lo.cancel = options.cancel;
+  // The right half's column at `angles` for channel c: the dipole's, or the renderer model's.
+  auto right_column = [&](const LitProfile& q, std::size_t c, const std::vector<double>& angles) {
+    if (!right) return q.dipole;
+    return renderer_lit_columns(rgb[c], radius_mm, angles, {*right}, lo)[0].values;
+  };
+  if (!env.suns.empty()) {
+    const std::vector<LitProfile> p =
+        lit_profiles(rgb, radius_mm, lit_table_angles_deg(rgb, radius_mm), options, summer);
+    s.lit = make_lit_table(p);
+    if (right) {
+      s.lit.peak_luminance = 0;
+      for (std::size_t c = 0; c < 3; ++c) {
+        const std::vector<double> v = right_column(p[p.size() == 3 ? c : 0], c, s.lit.angle_deg);
+        for (std::size_t i = 0; i < v.size(); ++i) s.lit.dipole_rgb[3 * i + c] = static_cast<float>(v[i]);
+      }
+    }
+  }
   // β_l of the six columns (exact r, g, b, dipole r, g, b) in one projection.
   const ZonalColumnsFn columns = [&](const std::vector<double>& angles) {
     const std::vector<LitProfile> p = lit_profiles(rgb, radius_mm, angles, options, summer);
@@ -135,8 +156,8 @@ EnvironmentShading make_environment_shading(const std::vector<Medium>& rgb, doub
     for (int row = 0; row < 2; ++row)
       for (std::size_t c = 0; c < 3; ++c) {
         const LitProfile& q = p[p.size() == 3 ? c : 0];
-        z.names.push_back(row == 0 ? "exact" : "dipole");
-        z.values.push_back(row == 0 ? q.exact : q.dipole);
+        z.names.push_back(row == 0 ? "exact" : "right");
+        z.values.push_back(row == 0 ? q.exact : right_column(q, c, angles));
         z.errors.push_back(std::vector<double>(angles.size(), 0.0));
       }
     return z;

@@ -8,11 +8,13 @@
 
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "lighting/distant_light.h"
 #include "lighting/environment.h"
+#include "renderer/renderer_models.h"
 #include "medium.h"
 #include "sphere_profile.h"
 
@@ -90,10 +92,14 @@ struct EnvironmentShading {
   std::string description;
 };
 
-// Throws ParameterError on invalid media or radius (finite only), Cancelled.
+// Throws ParameterError on invalid media or radius (finite only), Cancelled. `right`: a
+// renderer model's lit column (renderer_lit_columns, at `renderer_tolerance`) in place of
+// the dipole's row, for the split sphere's right half.
 EnvironmentShading make_environment_shading(const std::vector<Medium>& rgb, double radius_mm,
                                             const Environment& env, const LitOptions& options = {},
-                                            SeriesSummer* summer = nullptr);
+                                            SeriesSummer* summer = nullptr,
+                                            const std::optional<RendererColumn>& right = std::nullopt,
+                                            double renderer_tolerance = 1e-4);
 
 // The shading's exitance (per channel) at a normal given in the environment's frame: what the
 // sphere renderer's shader computes, on the CPU (for the peak and for tests).

@@ -409,6 +409,8 @@ TEST_CASE("render --env: tone maps, specular, and bad input", "[viewer][render][
   for (std::size_t i = 0; i < with.size(); ++i) brighter += with[i] > without[i];
   CHECK(brighter > 0);  // the highlight adds light
   CHECK_THAT(run({"--env", "rh01:x"}).second, Catch::Contains("'x' is not one of grace"));
+  CHECK(run({"--env", "sky:30,0", "--right", "burley"}).first == 0);  // a renderer model's half
+  CHECK_THAT(run({"--env", "sky:30,0", "--right", "nope"}).second, Catch::Contains("'nope' is not one of dipole"));
   CHECK(run({"--env", "uniform", "--light", "30"}).first == 2);
   CHECK(run({"--env", "uniform", "--tone", "filmic"}).first == 2);
   CHECK(run({"--env", "uniform", "--specular", "0"}).first == 2);

@@ -99,7 +99,8 @@ void environment_view(const std::vector<Medium>& media, double radius, const ui:
   }
   std::vector<Medium> rgb = media;
   while (rgb.size() < 3) rgb.push_back(rgb[0]);
-  r.environment = make_environment_shading(rgb, radius, load_environment(p.environment), options, summer);
+  r.environment = make_environment_shading(rgb, radius, load_environment(p.environment), options,
+                                           summer, p.right_half, kRendererLitTolerance);
   constexpr int kOrders = 12;
   const BandRatios b = band_ratios(media, radius, options, kOrders);
   std::vector<double> orders;
@@ -281,7 +282,8 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
     double env_ms = 0;
     if (request.environment && r.has_sphere) {
       const auto env_start = std::chrono::steady_clock::now();
-      if (kept && kept->has_environment && kept->params.environment == p.environment) {
+      if (kept && kept->has_environment && kept->params.environment == p.environment &&
+          kept->params.right_half == p.right_half) {
         r.environment = kept->environment;
         r.bands = kept->bands;
       } else {

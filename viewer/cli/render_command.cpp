@@ -370,16 +370,25 @@ int run_render(const std::vector<std::string>& args, std::ostream& out, std::ost
     }
     if (a.has("env")) {
       if (sc.light_polar_deg) throw UsageError("give --light or --env, not both");
-      if (a.has("right")) throw UsageError("--right is not drawn under --env yet (the dipole is)");
       const ResolvedEnvironment env = resolve_environment(a);
+      std::optional<RendererColumn> env_right;
+      const std::string env_right_name = a.text("right").value_or("dipole");
+      if (env_right_name != "dipole") {
+        std::string names = "dipole";
+        for (RendererColumn c : renderer_columns(all_renderer_models())) {
+          names += std::string(", ") + renderer_column_name(c);
+          if (env_right_name == renderer_column_name(c)) env_right = c;
+        }
+        if (!env_right) throw UsageError("--right: '" + env_right_name + "' is not one of " + names);
+      }
       double roughness = 0.3;
       if (const auto r = a.number("specular")) {
         require_in_range("specular", *r, 0.02, 1.0, "");
         roughness = *r;
       }
       const auto summer = choose_summer("render", sc.backend, sc.precision, sc.device, err);
-      const EnvironmentShading shading =
-          make_environment_shading(sc.rgb, sc.radius, env.environment, {}, summer.get());
+      const EnvironmentShading shading = make_environment_shading(
+          sc.rgb, sc.radius, env.environment, {}, summer.get(), env_right, kRendererLitTolerance);
       const Image image = render_environment_sphere_headless(
           shading, static_cast<int>(sc.width), static_cast<int>(sc.height),
           static_cast<float>(sc.exposure), env.rotation_deg, tone, a.has("specular"), roughness,
@@ -390,7 +399,8 @@ int run_render(const std::vector<std::string>& args, std::ostream& out, std::ost
       }
       err << "sss-explorer render: wrote " << sc.path << " (" << image.width << "x" << image.height
           << ", " << sc.what << ", R0 = " << format_number(sc.radius) << " mm; environment "
-          << shading.description << "; left exact, right dipole; SH to l=" << shading.lmax << ", "
+          << shading.description << "; left exact, right " << env_right_name << "; SH to l="
+          << shading.lmax << " (diffuse to " << shading.diffuse_lmax << "), "
           << shading.suns.size() << " sun(s); GL: " << image.renderer << ")\n";
       return 0;
     }
