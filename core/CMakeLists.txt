@@ -16,6 +16,7 @@ add_library(sss_core STATIC
   curvature_study.cpp
   monte_carlo.cpp
   monte_carlo_environment.cpp
+  monte_carlo_ellipsoid.cpp
   numerics/quadrature.cpp
   lighting/distant_light.cpp
   lighting/entering_moments.cpp
@@ -31,6 +32,7 @@ add_library(sss_core STATIC
   sphere/model_series.cpp
   sphere/planar_models.cpp
   sphere/single_scattering.cpp
+  sphere/curvature_correction.cpp
   optics/fresnel.cpp
   renderer/photon_beam_diffusion.cpp
   renderer/normalized_diffusion.cpp

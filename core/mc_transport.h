@@ -40,6 +40,9 @@ typedef struct {
   sss_u32 seed_lo, seed_hi;
   sss_u32 max_interactions; /* a photon still inside after this many is counted lost */
   sss_u32 light;            /* SSS_MC_LIGHT_PENCIL or SSS_MC_LIGHT_DIRECTIONAL (sphere only) */
+  /* Semi-axes of an ellipsoid x²/a² + y²/b² + z²/c² = 1, mm (issue #23); all 0: the sphere
+   * of `radius` (or the half-space). The pencil enters at the pole (0, 0, c). */
+  double axis_a, axis_b, axis_c;
 } sss_mc_setup;
 
 enum { SSS_MC_LIGHT_PENCIL = 0, SSS_MC_LIGHT_DIRECTIONAL = 1 };
@@ -54,8 +57,9 @@ typedef struct {
   double lost;          /* weight left inside at the interaction cap */
   double roulette;      /* weight added by roulette survivors minus weight it removed */
   double specular;      /* weight reflected at entry: 0 or 1 (distant light only) */
+  double exit_x, exit_y, exit_z; /* where it left, mm (0 when it did not) */
 } sss_mc_photon;
-#define SSS_MC_PHOTON_DOUBLES 6 /* the kernel's output per photon: the fields in order */
+#define SSS_MC_PHOTON_DOUBLES 9 /* the kernel's output per photon: the fields in order */
 
 /* ---- Philox4x32-10 ---- */
 
@@ -181,22 +185,55 @@ SSS_MC_FN int sss_mc_directional_entry(double radius, double eta, sss_rng* r, ss
   return 1;
 }
 
+/* The distant light from +z onto the ellipsoid: the projected ellipse's point
+ * (a sqrt(u) cos φ, b sqrt(u) sin φ), uniform in area, lies under the surface point whose
+ * outward normal is ∝ (x/a², y/b², z/c²). As sss_mc_directional_entry otherwise. */
+SSS_MC_FN int sss_mc_ellipsoid_entry(const sss_mc_setup* m, sss_rng* r, sss_mc_ray* ray) {
+  const double u = sss_uniform(r), phi = 6.283185307179586 * sss_uniform(r);
+  const double x = m->axis_a * sqrt(u) * cos(phi), y = m->axis_b * sqrt(u) * sin(phi);
+  const double z = m->axis_c * sqrt(fmax(0.0, 1.0 - u));
+  double nx = x / (m->axis_a * m->axis_a), ny = y / (m->axis_b * m->axis_b), nz = z / (m->axis_c * m->axis_c);
+  const double inv = 1.0 / sqrt(nx * nx + ny * ny + nz * nz);
+  nx *= inv;
+  ny *= inv;
+  nz *= inv;
+  const double cos_i = nz;
+  double cos_t;
+  if (sss_uniform(r) < sss_fresnel_in(m->eta, cos_i, &cos_t)) return 0;
+  const double along_n = cos_i / m->eta - cos_t;
+  ray->x = x;
+  ray->y = y;
+  ray->z = z;
+  ray->ux = along_n * nx;
+  ray->uy = along_n * ny;
+  ray->uz = along_n * nz - 1.0 / m->eta;
+  return 1;
+}
+
 /* ---- the walk ---- */
 
 SSS_MC_FN sss_mc_photon sss_mc_trace(const sss_mc_setup* m, sss_u64 photon) {
   sss_rng rng;
   sss_rng_init(&rng, photon, m->seed_lo, m->seed_hi);
   const double sigma_t = m->sigma_s + m->sigma_a, albedo = m->sigma_s / sigma_t;
-  const int sphere = m->radius > 0.0;
+  const int ellipsoid = m->axis_a > 0.0;
+  const int sphere = !ellipsoid && m->radius > 0.0;
+  const double ia = ellipsoid ? 1.0 / m->axis_a : 0.0, ib = ellipsoid ? 1.0 / m->axis_b : 0.0,
+               ic = ellipsoid ? 1.0 / m->axis_c : 0.0;
   sss_mc_photon out;
+  out.exit_x = 0.0;
+  out.exit_y = 0.0;
+  out.exit_z = 0.0;
   out.exit_distance = -1.0;
   out.exit_weight = 0.0;
   out.absorbed = 0.0;
   out.lost = 0.0;
   out.roulette = 0.0;
   out.specular = 0.0;
-  sss_mc_ray entry = {0.0, 0.0, sphere ? m->radius : 0.0, 0.0, 0.0, -1.0}; /* the pencil */
-  if (m->light == SSS_MC_LIGHT_DIRECTIONAL && !sss_mc_directional_entry(m->radius, m->eta, &rng, &entry)) {
+  sss_mc_ray entry = {0.0, 0.0, ellipsoid ? m->axis_c : sphere ? m->radius : 0.0, 0.0, 0.0, -1.0}; /* the pencil */
+  if (m->light == SSS_MC_LIGHT_DIRECTIONAL &&
+      !(ellipsoid ? sss_mc_ellipsoid_entry(m, &rng, &entry)
+                  : sss_mc_directional_entry(m->radius, m->eta, &rng, &entry))) {
     out.specular = 1.0;
     return out;
   }
@@ -206,7 +243,12 @@ SSS_MC_FN sss_mc_photon sss_mc_trace(const sss_mc_setup* m, sss_u64 photon) {
     const double step = -log(sss_uniform(&rng)) / sigma_t;
     /* Distance to the boundary along u, and the outward normal there. */
     double to_boundary;
-    if (sphere) {
+    if (ellipsoid) { /* |p' + t u'|² = 1 in the coordinates scaled to the unit sphere */
+      const double px = x * ia, py = y * ib, pz = z * ic, qx = ux * ia, qy = uy * ib, qz = uz * ic;
+      const double qq = qx * qx + qy * qy + qz * qz, pq = px * qx + py * qy + pz * qz;
+      const double pp = px * px + py * py + pz * pz;
+      to_boundary = (-pq + sqrt(fmax(pq * pq - qq * (pp - 1.0), 0.0))) / qq;
+    } else if (sphere) {
       const double pu = x * ux + y * uy + z * uz, pp = x * x + y * y + z * z;
       const double disc = pu * pu - (pp - m->radius * m->radius);
       to_boundary = -pu + sqrt(fmax(disc, 0.0));
@@ -236,7 +278,15 @@ SSS_MC_FN sss_mc_photon sss_mc_trace(const sss_mc_setup* m, sss_u64 photon) {
     y += to_boundary * uy;
     z += to_boundary * uz;
     double nx = 0.0, ny = 0.0, nz = 1.0;
-    if (sphere) {
+    if (ellipsoid) {
+      nx = x * ia * ia;
+      ny = y * ib * ib;
+      nz = z * ic * ic;
+      const double inv = 1.0 / sqrt(nx * nx + ny * ny + nz * nz);
+      nx *= inv;
+      ny *= inv;
+      nz *= inv;
+    } else if (sphere) {
       const double inv = 1.0 / sqrt(x * x + y * y + z * z);
       nx = x * inv;
       ny = y * inv;
@@ -254,10 +304,18 @@ SSS_MC_FN sss_mc_photon sss_mc_trace(const sss_mc_setup* m, sss_u64 photon) {
         x *= s;
         y *= s;
         z *= s;
+      } else if (ellipsoid) { /* the same onto the ellipsoid, along the scaled radius */
+        const double s = 1.0 / sqrt(x * x * ia * ia + y * y * ib * ib + z * z * ic * ic);
+        x *= s;
+        y *= s;
+        z *= s;
       }
       continue;
     }
     out.exit_weight = w;
+    out.exit_x = x;
+    out.exit_y = y;
+    out.exit_z = z;
     out.exit_distance = sphere ? m->radius * acos(fmin(1.0, fmax(-1.0, nz))) : sqrt(x * x + y * y);
     return out;
   }

@@ -17,7 +17,7 @@
 
 namespace sss {
 
-static_assert(sizeof(sss_mc_setup) == 72, "sss_mc_setup layout is shared with the kernel");
+static_assert(sizeof(sss_mc_setup) == 96, "sss_mc_setup layout is shared with the kernel");
 
 void validate(const McOptions& o) {
   require_in_range("sigma-s", o.sigma_s_per_mm, Domain::kSigmaSMin, Domain::kSigmaSMax, "mm^-1");

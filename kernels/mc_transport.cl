@@ -1,7 +1,7 @@
 /* Monte Carlo photon transport: one photon per work-item, the walk of core/mc_transport.h
- * (shared with the CPU reference, so the same seed gives the same photons), six doubles
+ * (shared with the CPU reference, so the same seed gives the same photons), nine doubles
  * out per photon for the host to tally: exit distance, exit weight, absorbed, lost,
- * roulette's balance, and the specular reflection at entry. */
+ * roulette's balance, the specular reflection at entry, and the exit's position. */
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 #include "mc_transport.h"
 
@@ -18,4 +18,7 @@ __kernel void mc_trace(__global const sss_mc_setup* setup, ulong first, uint cou
   o[3] = p.lost;
   o[4] = p.roulette;
   o[5] = p.specular;
+  o[6] = p.exit_x;
+  o[7] = p.exit_y;
+  o[8] = p.exit_z;
 }

@@ -76,7 +76,7 @@ McTally OpenClMonteCarlo::run(const McOptions& o, const McProgress& progress,
         for (std::uint32_t i = 0; i < count; ++i) {
           double v[kDoubles];
           std::memcpy(v, photons + i * sizeof v, sizeof v);
-          const sss_mc_photon p{v[0], v[1], v[2], v[3], v[4], v[5]};
+          const sss_mc_photon p{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]};
           tally.add(p, first + i, rings);
         }
         done += count;

@@ -13,12 +13,14 @@ add_executable(sss-tests
   core/sphere/test_model_reference.cpp
   core/sphere/test_sphere_models.cpp
   core/sphere/test_single_scattering.cpp
+  core/sphere/test_curvature_correction.cpp
   core/test_kelvin_closed_form.cpp
   core/test_domain_grid.cpp
   core/test_extended_reference.cpp
   core/test_curvature_study.cpp
   core/test_monte_carlo.cpp
   core/test_monte_carlo_environment.cpp
+  core/test_monte_carlo_ellipsoid.cpp
   core/numerics/test_quadrature.cpp
   core/lighting/test_distant_light.cpp
   core/lighting/test_lit_pipeline.cpp

@@ -60,8 +60,10 @@ add_library(sss_cli STATIC
   cli/lit_command.cpp
   cli/lut_command.cpp
   cli/env_command.cpp
+  cli/curvature_table_command.cpp
   cli/environment_options.cpp
   cli/mc_environment.cpp
+  cli/mc_ellipsoid.cpp
 )
 target_include_directories(sss_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sss_cli PUBLIC sss_core sss_kernels sss_files ${CMAKE_DL_LIBS})

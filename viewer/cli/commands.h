@@ -41,6 +41,7 @@ int run_mc(const std::vector<std::string>& args, std::ostream& out, std::ostream
 int run_lit(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_lut(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_env(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int run_curvature_table(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_devices(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 extern const char* const kProfileHelp;
@@ -55,5 +56,6 @@ extern const char* const kMcHelp;
 extern const char* const kLitHelp;
 extern const char* const kLutHelp;
 extern const char* const kEnvHelp;
+extern const char* const kCurvatureTableHelp;
 
 }  // namespace sss::cli

@@ -31,6 +31,9 @@ SYNOPSIS
     sss-explorer mc [options]          Monte Carlo photon transport beside both models
     sss-explorer env [options]         the sphere under an environment (uniform, a sun,
                                        RH01's, a sky, an HDR image): exitance map
+    sss-explorer curvature-table [options]
+                                       the curvature correction of the planar profile
+                                       over distance and curvature, for renderers
     sss-explorer devices               the OpenCL devices, with their indices
     sss-explorer help [COMMAND]        this text, or a command's options
 
@@ -72,13 +75,15 @@ struct CommandName {
 constexpr CommandName kCommandNames[] = {
     {"profile", false}, {"lit", false}, {"render", true}, {"screenshot", true},
     {"export", true},   {"sweep", false}, {"bench", true}, {"figure", true},
-    {"mc", false},      {"lut", false}, {"env", false}, {"devices", false}};
+    {"mc", false},      {"lut", false}, {"env", false}, {"curvature-table", false},
+    {"devices", false}};
 
 const std::vector<Command>& computing_commands() {
   static const std::vector<Command> table = {
       {"profile", run_profile, &kProfileHelp}, {"lit", run_lit, &kLitHelp},
       {"sweep", run_sweep, &kSweepHelp},       {"mc", run_mc, &kMcHelp},
       {"lut", run_lut, &kLutHelp},             {"env", run_env, &kEnvHelp},
+      {"curvature-table", run_curvature_table, &kCurvatureTableHelp},
       {"devices", run_devices, nullptr},
   };
   return table;

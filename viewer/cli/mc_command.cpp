@@ -140,9 +140,14 @@ const std::vector<std::string>& mc_options() {
       "sigma-s", "sigma-a", "radius",     "eta",  "g",       "photons", "light",
       "distances", "samples", "max-distance", "angles", "ring-width", "seed", "batches",
       "backend", "device",  "source",     "boundary", "models",  "diffusion", "exitance",
-      "env",     "env-rotation", "sh-order", "width", "height", "channel"};
+      "env",     "env-rotation", "sh-order", "width", "height", "channel", "shape"};
   return options;
 }
+
+// --shape ellipsoid:A,B,C (mc_ellipsoid.cpp), with the walk's options parsed here.
+CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Arguments& a,
+                                McOptions walk, const SphereModel& model,
+                                const TableContext& context);
 
 // --light environment (mc_environment.cpp), with the walk's options parsed here.
 CommandTable mc_environment_table(const std::vector<std::string>& args, const Arguments& a,
@@ -155,11 +160,13 @@ CommandTable mc_table(const std::vector<std::string>& args, const Arguments& a,
   const SphereModel model = resolve_model(a);
   const std::vector<RendererColumn> renderer = resolve_renderer_columns(a);
   McOptions o;
+  const bool shaped = a.has("shape");
   for (const char* required : {"sigma-s", "sigma-a", "radius", "photons"})
-    if (!a.has(required)) throw UsageError(std::string("missing --") + required);
+    if (!a.has(required) && !(shaped && std::string(required) == "radius"))
+      throw UsageError(std::string("missing --") + required);
   o.sigma_s_per_mm = *a.number("sigma-s");
   o.sigma_a_per_mm = *a.number("sigma-a");
-  o.radius_mm = *a.number("radius");
+  o.radius_mm = a.number("radius").value_or(10);
   o.eta = a.number("eta").value_or(1.3);
   o.g = a.number("g").value_or(0.0);
   const double photons = *a.number("photons");
@@ -173,6 +180,10 @@ CommandTable mc_table(const std::vector<std::string>& args, const Arguments& a,
   const std::string light = a.text("light").value_or("pencil");
   if (light != "pencil" && light != "directional" && light != "environment")
     throw UsageError("--light: '" + light + "' is not one of pencil, directional, environment");
+  if (shaped) {
+    if (!renderer.empty()) throw UsageError("--models are not computed with --shape yet");
+    return mc_ellipsoid_table(args, a, o, model, context);
+  }
   if (light == "environment") return mc_environment_table(args, a, context, o, model, renderer);
   for (const char* option : {"env", "env-rotation", "sh-order", "width", "height", "channel"})
     if (a.has(option))

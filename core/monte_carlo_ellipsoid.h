@@ -1,0 +1,60 @@
+// Monte Carlo photon transport in an ellipsoid x²/a² + y²/b² + z²/c² = 1 (issue #23): the
+// walk of mc_transport.h with its exact ray–quadric intersections, the pencil beam entering
+// normally at the pole (0, 0, c), whose principal curvatures are κ1 = c/a² (along x) and
+// κ2 = c/b² (along y). Exits are tallied by where they lie from the pole:
+//   s, the arc length from the pole along the plane section through the z axis at the
+//     exit's azimuth φ (an ellipse of semi-axes r_φ, c with 1/r_φ² = cos²φ/a² + sin²φ/b²):
+//     on a sphere, the geodesic distance; near the pole of any ellipsoid, the geodesic's to
+//     second order;
+//   φ folded into [0°, 90°] by the ellipsoid's two mirror planes,
+// in rings of s within sectors of φ around given directions (0°: along the a axis, the
+// principal direction of κ1), per unit area of the ellipsoid (each patch's area by
+// Gauss–Legendre over its (t, φ) parametrisation) and unit incident power.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <vector>
+
+#include "monte_carlo.h"
+
+namespace sss {
+
+struct Ellipsoid {
+  double a = 10, b = 10, c = 10;  // semi-axes, mm
+  double kappa1() const { return c / (a * a); }  // at the pole, along x
+  double kappa2() const { return c / (b * b); }  // along y
+  // The normal curvature along the direction φ from x at the pole (Euler).
+  double kappa(double phi_rad) const;
+};
+
+// The section arc length s and the folded azimuth φ ∈ [0, π/2] of a point on the ellipsoid.
+void ellipsoid_section_coordinates(const Ellipsoid& e, double x, double y, double z, double* s,
+                                   double* phi);
+// The area of the ellipsoid where s ∈ [s0, s1] and the folded φ ∈ [φ0, φ1] (all four
+// mirror copies), mm².
+double ellipsoid_patch_area(const Ellipsoid& e, double s0, double s1, double phi0, double phi1);
+// The section's arc length from the pole to the polar parameter t (point (r_φ sin t, c cos t)).
+double section_arc_length(const Ellipsoid& e, double phi, double t);
+
+struct McEllipsoidOptions {
+  McOptions walk;            // σs', σa, g, η, photons, seed, batches; ring_edges_mm in s
+  Ellipsoid shape;
+  std::vector<double> sector_deg = {0, 45, 90};  // folded φ of each sector's centre
+  double sector_half_width_deg = 15;
+};
+
+struct McEllipsoidResult {
+  std::vector<double> ring_inner_mm, ring_outer_mm, ring_centre_mm;
+  std::vector<std::vector<McEstimate>> exitance;  // [sector][ring], per unit incident power
+  McEstimate reflected;                           // fraction of the incident power
+  std::uint64_t photons = 0;
+};
+
+// Throws ParameterError (the walk's options; semi-axes in [0.1, 1e4] mm; sectors within
+// [0, 90]; ring edges increasing in [0, the shortest half section]).
+McEllipsoidResult mc_ellipsoid_cpu(const McEllipsoidOptions& options,
+                                   const McProgress& progress = {},
+                                   const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace sss

@@ -1,0 +1,112 @@
+// mc --shape ellipsoid:A,B,C (issue #23): photon transport in an ellipsoid under the pencil
+// beam at the pole (0, 0, C), by rings of section arc length in sectors of direction,
+// beside the curvature rules a renderer could use: the planar profile, the sphere profile at
+// the mean curvature, and at the normal curvature along each sector's direction.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "arguments.h"
+#include "command_support.h"
+#include "command_tables.h"
+#include "monte_carlo_ellipsoid.h"
+#include "parameter_error.h"
+
+namespace sss::cli {
+
+Ellipsoid parse_ellipsoid(const std::string& spec) {
+  const std::string prefix = "ellipsoid:";
+  if (spec.rfind(prefix, 0) != 0)
+    throw UsageError("--shape: '" + spec + "' is not ellipsoid:A,B,C (semi-axes in mm)");
+  std::vector<double> v;
+  std::stringstream in(spec.substr(prefix.size()));
+  for (std::string part; std::getline(in, part, ',');) {
+    char* end = nullptr;
+    const double x = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || !std::isfinite(x))
+      throw UsageError("--shape: '" + part + "' in '" + spec + "' is not a number");
+    v.push_back(x);
+  }
+  if (v.size() != 3) throw UsageError("--shape: '" + spec + "' needs three semi-axes A,B,C");
+  for (int k = 0; k < 3; ++k) require_in_range("shape", v[k], 0.1, 1e4, "mm");
+  return {v[0], v[1], v[2]};
+}
+
+CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Arguments& a,
+                                McOptions walk, const SphereModel& model,
+                                const TableContext& context) {
+  if (a.has("radius")) throw UsageError("--radius is not for --shape (the semi-axes set the size)");
+  if (a.text("light").value_or("pencil") != "pencil")
+    throw UsageError("--shape: the pencil beam only so far (--light pencil)");
+  if (a.text("backend").value_or("cpu") != "cpu")
+    throw UsageError("--shape runs on the CPU only (--backend cpu)");
+  if (model.single_scattering) throw UsageError("--single-scattering is not computed with --shape");
+  McEllipsoidOptions o;
+  o.shape = parse_ellipsoid(*a.text("shape"));
+  o.walk = walk;
+  const auto n = a.integer("samples");
+  const auto d = a.number("max-distance");
+  if (!n || !d) throw UsageError("--shape takes --samples N --max-distance D (rings of arc length)");
+  if (*n < 1 || *n > 10000) throw ParameterError("samples", double(*n), "[1, 1e4]", "");
+  for (long long i = 0; i <= *n; ++i) o.walk.ring_edges_mm.push_back(*d * double(i) / double(*n));
+  const auto start = std::chrono::steady_clock::now();
+  const McEllipsoidResult r = mc_ellipsoid_cpu(o, context.progress, context.cancel);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // The rules: the chosen sphere model's profile, ring-averaged as the sphere Monte Carlo's
+  // columns are (diffusion_rings), at the radius each rule gives.
+  auto rule = [&](double radius) {
+    McOptions sphere = o.walk;
+    sphere.radius_mm = radius;
+    return diffusion_rings(sphere, model).model;
+  };
+  const double k1 = o.shape.kappa1(), k2 = o.shape.kappa2(), mean = 0.5 * (k1 + k2);
+  CommandTable t;
+  t.add("command", "sss-explorer mc " + quote_command_line(args));
+  std::ostringstream line;
+  line << "sigma_s=" << format_number(walk.sigma_s_per_mm / (1 - walk.g)) << " mm^-1 (g="
+       << format_number(walk.g) << ", sigma_s'=" << format_number(walk.sigma_s_per_mm)
+       << "), sigma_a=" << format_number(walk.sigma_a_per_mm) << " mm^-1, eta="
+       << format_number(walk.eta) << ", shape=ellipsoid:" << format_number(o.shape.a) << ","
+       << format_number(o.shape.b) << "," << format_number(o.shape.c) << ", photons="
+       << walk.photons << ", seed=" << walk.seed << ", batches=" << walk.batches;
+  t.add("parameters", line.str());
+  std::ostringstream lines;
+  write_model_line(model, lines);
+  t.add_lines(lines.str());
+  t.add("curvature", "curvature at the pole: kappa1=" + format_number(k1) + " mm^-1 (along x), kappa2=" +
+                         format_number(k2) + " mm^-1 (along y), mean H=" + format_number(mean) +
+                         " mm^-1");
+  t.add("rings", "rings: s, the arc length from the pole along the plane section through the z "
+                 "axis at the exit's azimuth; sectors of the azimuth folded into [0, 90] deg, +-15 deg "
+                 "about 0 (x, kappa1), 45 and 90 (y, kappa2); per unit area and unit incident power");
+  t.add("rules", "rules: planar = the model on the half-space; mean = on the sphere of radius 1/H; "
+                 "directional_<phi> = on the sphere of radius 1/kappa(phi), kappa(phi) = kappa1 cos^2 "
+                 "phi + kappa2 sin^2 phi (Euler)");
+  char text[160];
+  std::snprintf(text, sizeof text, "%.6g +- %.2g", r.reflected.value, r.reflected.standard_error);
+  t.add("reflected", std::string("total diffuse reflectance = ") + text,
+        {{"value", r.reflected.value}, {"stderr", r.reflected.standard_error}});
+  std::snprintf(text, sizeof text, "%.4g s, %.4g photons/s", seconds, double(walk.photons) / seconds);
+  t.add("timing", std::string("cpu: ") + text,
+        {{"seconds", seconds}, {"photons_per_second", double(walk.photons) / seconds}});
+  constexpr bool kNanEmpty = true;
+  t.add_numbers("distance_mm", r.ring_centre_mm);
+  t.add_numbers("planar", rule(INFINITY), kNanEmpty);
+  t.add_numbers("mean", rule(1 / mean), kNanEmpty);
+  for (std::size_t k = 0; k < o.sector_deg.size(); ++k) {
+    const std::string phi = format_number(o.sector_deg[k]);
+    std::vector<double> mc, se;
+    for (const McEstimate& e : r.exitance[k]) {
+      mc.push_back(e.value);
+      se.push_back(e.standard_error);
+    }
+    t.add_numbers("mc_" + phi, mc);
+    t.add_numbers("mc_stderr_" + phi, se);
+    t.add_numbers("directional_" + phi, rule(1 / o.shape.kappa(o.sector_deg[k] * M_PI / 180)), kNanEmpty);
+  }
+  return t;
+}
+
+}  // namespace sss::cli
