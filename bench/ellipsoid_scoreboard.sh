@@ -9,8 +9,31 @@
 #   bench/ellipsoid_scoreboard.sh [BINARY] [PHOTONS] [README]
 # Prints a markdown table (mean / worst |rule/MC - 1| in percent over the rings of all three
 # sectors); with README, writes it between <!-- ellipsoid-scoreboard:begin/end -->.
+# LIGHT=directional: the distant light from +z instead, rings of gamma 4 deg wide every 5 deg
+# to 120 deg in the two principal sections, the rules lit at each ring's point's curvature;
+# markers <!-- ellipsoid-scoreboard-lit:begin/end -->.
 set -euo pipefail
 bin=${1:-build/bin/sss-explorer} photons=${2:-1000000} readme=${3:-}
+light=${LIGHT:-pencil}
+lit_row() {  # mean/worst per rule over both sections' rings
+  "$bin" mc --sigma-s "$ss" --sigma-a "$sa" --eta "$eta" --photons "$photons" \
+      --shape "ellipsoid:$shape" --light directional --angles "$(seq -s, 0 5 120)" --ring-width 4 \
+      --source beam --boundary robin |
+    awk -F, '
+      /^#/ { next }
+      !head { for (i = 1; i <= NF; i++) col[$i] = i; head = 1; next }
+      {
+        split("0 90", phis, " ")
+        for (p = 1; p <= 2; p++) {
+          m = $(col["mc_" phis[p]]); e = $(col["mc_stderr_" phis[p]])
+          if (!(m > 0) || e / m >= 0.05) continue
+          n++
+          v[1] = $(col["planar"]); v[2] = $(col["mean_" phis[p]]); v[3] = $(col["directional_" phis[p]])
+          for (k = 1; k <= 3; k++) { q = v[k] / m; d = q > 1 ? q - 1 : 1 - q; s[k] += d; if (d > w[k]) w[k] = d }
+        }
+      }
+      END { printf "%d", n; for (k = 1; k <= 3; k++) printf " %.1f %.1f", 100 * s[k] / n, 100 * w[k] }'
+}
 table() {
 echo "| shape A,B,C (mm) | kappa1, kappa2 (1/mm) | medium | rings | planar | mean curvature | directional |"
 echo "|---|---|---|---:|---:|---:|---:|"
@@ -24,6 +47,7 @@ for shape in 10,10,10 20,10,10 30,10,10 30,20,10 15,5,5 60,20,20; do
     start=$(awk -v s="$ss" -v a="$sa" 'BEGIN {print 1 / (s + a)}')
     max=$(awk -v c="$C" 'BEGIN { m = 3.14159 * c * 0.9; print (m < 12 ? m : 12) }')
     n=$(awk -v m="$max" 'BEGIN { print int(m / 0.5) }')
+    if [ "$light" = directional ]; then row=$(lit_row); else
     row=$("$bin" mc --sigma-s "$ss" --sigma-a "$sa" --eta "$eta" --photons "$photons" \
         --shape "ellipsoid:$shape" --samples "$n" --max-distance "$(awk -v n="$n" 'BEGIN {print n * 0.5}')" \
         --source beam --boundary robin |
@@ -41,6 +65,7 @@ for shape in 10,10,10 20,10,10 30,10,10 30,20,10 15,5,5 60,20,20; do
           }
         }
         END { printf "%d", n; for (k = 1; k <= 3; k++) printf " %.1f %.1f", 100 * s[k] / n, 100 * w[k] }')
+    fi
     read -r rings e1 w1 e2 w2 e3 w3 <<<"$row"
     echo "| $shape | $k | $name | $rings | $e1 / $w1 | $e2 / $w2 | $e3 / $w3 |"
     cases=$((cases + 1))
@@ -60,12 +85,16 @@ echo "$row"
 out=$(table)
 echo "$out"
 if [ -n "$readme" ]; then
-  BODY="Under the pencil beam at the pole. Each cell: mean / worst |rule/MC − 1| in percent over the rings (0.5 mm of section arc length, from s = 1/σt', sectors 0°, 45°, 90° ± 15°, where the simulation's relative standard error is below 5 %), $photons photons per case, the rules from the best sphere model (beam/robin). Regenerate with \`bench/ellipsoid_scoreboard.sh build/bin/sss-explorer $photons README.md\`.
+  marker=ellipsoid-scoreboard
+  [ "$light" = directional ] && marker=ellipsoid-scoreboard-lit
+  what="Under the pencil beam at the pole. Each cell: mean / worst |rule/MC − 1| in percent over the rings (0.5 mm of section arc length, from s = 1/σt', sectors 0°, 45°, 90° ± 15°, where the simulation's relative standard error is below 5 %)"
+  [ "$light" = directional ] && what="Under the distant light from +z. Each cell: mean / worst |rule/MC − 1| in percent over the rings of γ (4° wide every 5° to 120°, in the principal sections along x and y, normal azimuth ± 15°, where the simulation's relative standard error is below 5 %; the rules lit at each ring's centre on the sphere of the curvature at its point)"
+  BODY="$what, $photons photons per case, the rules from the best sphere model (beam/robin). Regenerate with \`${LIGHT:+LIGHT=$LIGHT }bench/ellipsoid_scoreboard.sh build/bin/sss-explorer $photons README.md\`.
 
-$out" python3 - "$readme" <<'PY'
+$out" MARKER="$marker" python3 - "$readme" <<'PY'
 import os, sys
 path = sys.argv[1]; text = open(path).read()
-begin, end = "<!-- ellipsoid-scoreboard:begin -->", "<!-- ellipsoid-scoreboard:end -->"
+begin, end = "<!-- %s:begin -->" % os.environ["MARKER"], "<!-- %s:end -->" % os.environ["MARKER"]
 if begin not in text:
     sys.exit(f"{path}: no {begin} marker")
 head, rest = text.split(begin, 1); _, tail = rest.split(end, 1)

@@ -104,18 +104,75 @@ double ellipsoid_patch_area(const Ellipsoid& e, double s0, double s1, double phi
   return 4 * area;  // the four mirror copies of the folded patch
 }
 
+namespace {
+
+// The point with outward normal n: x = a² n_x/λ, ..., λ = sqrt(a² n_x² + b² n_y² + c² n_z²).
+void point_at_normal(const Ellipsoid& e, double nx, double ny, double nz, double p[3]) {
+  const double l = std::sqrt(e.a * e.a * nx * nx + e.b * e.b * ny * ny + e.c * e.c * nz * nz);
+  p[0] = e.a * e.a * nx / l;
+  p[1] = e.b * e.b * ny / l;
+  p[2] = e.c * e.c * nz / l;
+}
+
+// Gaussian curvature at a point: 1/(a² b² c² (x²/a⁴ + y²/b⁴ + z²/c⁴)²).
+double gaussian_curvature(const Ellipsoid& e, const double p[3]) {
+  const double q = p[0] * p[0] / std::pow(e.a, 4) + p[1] * p[1] / std::pow(e.b, 4) +
+                   p[2] * p[2] / std::pow(e.c, 4);
+  return 1 / (e.a * e.a * e.b * e.b * e.c * e.c * q * q);
+}
+
+}  // namespace
+
+void ellipsoid_curvatures_at_normal(const Ellipsoid& e, double gamma, double phi,
+                                    double* kappa_section, double* kappa_across) {
+  const double n[3] = {std::sin(gamma) * std::cos(phi), std::sin(gamma) * std::sin(phi), std::cos(gamma)};
+  double p[3];
+  point_at_normal(e, n[0], n[1], n[2], p);
+  // II(v, v) = vᵀ diag(2/a², 2/b², 2/c²) v / |∇F|, F = x²/a² + y²/b² + z²/c² − 1, for unit
+  // tangents v: along the section through the z axis (in the plane of z and n) and across it.
+  const double g[3] = {2 * p[0] / (e.a * e.a), 2 * p[1] / (e.b * e.b), 2 * p[2] / (e.c * e.c)};
+  const double gn = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  const double h[3] = {2 / (e.a * e.a), 2 / (e.b * e.b), 2 / (e.c * e.c)};
+  // Across: the horizontal tangent ⟂ n, (−sin φ, cos φ, 0) (exactly tangent: n's azimuth).
+  const double across[3] = {-std::sin(phi), std::cos(phi), 0};
+  // Along: n × across.
+  const double along[3] = {n[1] * across[2] - n[2] * across[1], n[2] * across[0] - n[0] * across[2],
+                           n[0] * across[1] - n[1] * across[0]};
+  auto form = [&](const double v[3]) {
+    return (h[0] * v[0] * v[0] + h[1] * v[1] * v[1] + h[2] * v[2] * v[2]) / gn;
+  };
+  *kappa_section = form(along);
+  *kappa_across = form(across);
+}
+
+double ellipsoid_normal_patch_area(const Ellipsoid& e, double g0, double g1, double phi0, double phi1) {
+  const QuadratureRule& q = gauss_legendre(24);
+  double area = 0;
+  for (std::size_t i = 0; i < q.node.size(); ++i) {
+    const double phi = phi0 + 0.5 * (phi1 - phi0) * (q.node[i] + 1), wp = 0.5 * (phi1 - phi0) * q.weight[i];
+    for (std::size_t k = 0; k < q.node.size(); ++k) {
+      const double g = g0 + 0.5 * (g1 - g0) * (q.node[k] + 1), wg = 0.5 * (g1 - g0) * q.weight[k];
+      double p[3];
+      point_at_normal(e, std::sin(g) * std::cos(phi), std::sin(g) * std::sin(phi), std::cos(g), p);
+      area += wp * wg * std::sin(g) / gaussian_curvature(e, p);
+    }
+  }
+  return 4 * area;
+}
+
 McEllipsoidResult mc_ellipsoid_cpu(const McEllipsoidOptions& o, const McProgress& progress,
                                    const std::atomic<bool>* cancel) {
   for (auto [name, v] : {std::pair<const char*, double>{"a", o.shape.a}, {"b", o.shape.b}, {"c", o.shape.c}})
     require_in_range(name, v, 0.1, 1e4, "mm");
   McOptions walk = o.walk;
-  walk.light = McLight::pencil;
+  const bool directional = walk.light == McLight::directional;
   walk.radius_mm = std::max({o.shape.a, o.shape.b, o.shape.c});  // validate's distances only
   validate(walk);
   double shortest = INFINITY;  // the shortest half section: rings must stay on the near half
   for (double phi : {0.0, M_PI / 4, M_PI / 2})
     shortest = std::min(shortest, section_arc_length(o.shape, phi, M_PI));
-  for (double e : walk.ring_edges_mm) require_in_range("distance", e, 0.0, shortest, "mm");
+  if (!directional)
+    for (double e : walk.ring_edges_mm) require_in_range("distance", e, 0.0, shortest, "mm");
   for (double s : o.sector_deg) require_in_range("sector", s, 0.0, 90.0, "deg");
   require_in_range("sector-width", o.sector_half_width_deg, 0.1, 45.0, "deg");
   sss_mc_setup setup = mc_setup(walk);
@@ -123,8 +180,19 @@ McEllipsoidResult mc_ellipsoid_cpu(const McEllipsoidOptions& o, const McProgress
   setup.axis_a = o.shape.a;
   setup.axis_b = o.shape.b;
   setup.axis_c = o.shape.c;
-  const McRings rings = mc_rings(walk);
-  const std::size_t nr = rings.inner_mm.size(), ns = o.sector_deg.size();
+  // The rings: of arc length (pencil, mm) or of γ (directional, degrees, overlapping allowed).
+  std::vector<double> inner, outer;
+  if (directional) {
+    for (double g : walk.ring_angles_deg) {
+      inner.push_back(std::max(0.0, g - 0.5 * walk.ring_width_deg));
+      outer.push_back(std::min(180.0, g + 0.5 * walk.ring_width_deg));
+    }
+  } else {
+    const McRings rings = mc_rings(walk);
+    inner = rings.inner_mm;
+    outer = rings.outer_mm;
+  }
+  const std::size_t nr = inner.size(), ns = o.sector_deg.size();
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   constexpr std::uint64_t kChunk = 4096;
   std::atomic<std::uint64_t> next{0}, done{0};
@@ -149,11 +217,18 @@ McEllipsoidResult mc_ellipsoid_cpu(const McEllipsoidOptions& o, const McProgress
         chunk.reflected[b] += p.exit_weight;
         if (p.exit_distance < 0 || p.exit_weight == 0) continue;
         double s = 0, phi = 0;
-        ellipsoid_section_coordinates(o.shape, p.exit_x, p.exit_y, p.exit_z, &s, &phi);
+        if (directional) {  // γ (degrees) and the folded azimuth of the exit's normal
+          const double nx = p.exit_x / (o.shape.a * o.shape.a), ny = p.exit_y / (o.shape.b * o.shape.b),
+                       nz = p.exit_z / (o.shape.c * o.shape.c);
+          s = std::atan2(std::hypot(nx, ny), nz) / kDegree;
+          phi = std::atan2(std::fabs(ny), std::fabs(nx));
+        } else {
+          ellipsoid_section_coordinates(o.shape, p.exit_x, p.exit_y, p.exit_z, &s, &phi);
+        }
         for (std::size_t k = 0; k < ns; ++k) {
           if (std::fabs(phi / kDegree - o.sector_deg[k]) > o.sector_half_width_deg) continue;
           for (std::size_t r = 0; r < nr; ++r)
-            if (s >= rings.inner_mm[r] && (s < rings.outer_mm[r] || (r + 1 == nr && s == rings.outer_mm[r])))
+            if (s >= inner[r] && (s < outer[r] || ((directional || r + 1 == nr) && s == outer[r])))
               chunk.patch[b][k * nr + r] += p.exit_weight;
         }
       }
@@ -173,22 +248,27 @@ McEllipsoidResult mc_ellipsoid_cpu(const McEllipsoidOptions& o, const McProgress
   if (cancel && cancel->load()) throw Cancelled();
 
   McEllipsoidResult out;
-  out.ring_inner_mm = rings.inner_mm;
-  out.ring_outer_mm = rings.outer_mm;
-  for (std::size_t r = 0; r < nr; ++r) out.ring_centre_mm.push_back(0.5 * (rings.inner_mm[r] + rings.outer_mm[r]));
-  const double t0 = entry_transmittance(walk.eta);  // each photon carries T0 of unit power
+  out.ring_inner_mm = inner;
+  out.ring_outer_mm = outer;
+  for (std::size_t r = 0; r < nr; ++r)
+    out.ring_centre_mm.push_back(directional ? walk.ring_angles_deg[r] : 0.5 * (inner[r] + outer[r]));
+  // Pencil: each photon carries T0 of the unit incident power; directional: πab/N of the
+  // power on the projected ellipse per unit irradiance.
+  const double t0 = directional ? M_PI * o.shape.a * o.shape.b : entry_transmittance(walk.eta);
   out.exitance.assign(ns, {});
   for (std::size_t k = 0; k < ns; ++k) {
     const double p0 = std::max(0.0, o.sector_deg[k] - o.sector_half_width_deg) * kDegree;
     const double p1 = std::min(90.0, o.sector_deg[k] + o.sector_half_width_deg) * kDegree;
     for (std::size_t r = 0; r < nr; ++r) {
-      const double area = ellipsoid_patch_area(o.shape, rings.inner_mm[r], rings.outer_mm[r], p0, p1);
+      const double area =
+          directional ? ellipsoid_normal_patch_area(o.shape, inner[r] * kDegree, outer[r] * kDegree, p0, p1)
+                      : ellipsoid_patch_area(o.shape, inner[r], outer[r], p0, p1);
       std::vector<double> sums(walk.batches);
       for (int b = 0; b < walk.batches; ++b) sums[b] = total.patch[b][k * nr + r];
       out.exitance[k].push_back(batch_estimate(total.photons, sums, t0 / area));
     }
   }
-  out.reflected = batch_estimate(total.photons, total.reflected, t0);
+  out.reflected = batch_estimate(total.photons, total.reflected, directional ? 1.0 : t0);
   for (std::uint64_t n : total.photons) out.photons += n;
   return out;
 }

@@ -37,17 +37,35 @@ double ellipsoid_patch_area(const Ellipsoid& e, double s0, double s1, double phi
 // The section's arc length from the pole to the polar parameter t (point (r_φ sin t, c cos t)).
 double section_arc_length(const Ellipsoid& e, double phi, double t);
 
+// Under the distant light from +z (walk.light = directional) the exits are tallied instead
+// by γ, the angle between the exit's normal and +z, in rings of walk.ring_angles_deg ±
+// ring_width/2, within sectors of the normal's folded azimuth (0°: the principal section
+// along x, 90°: along y), per unit area (by the Gauss map, dA = dΩ_n/K) and unit
+// irradiance: B/E0 as for the sphere.
+// The principal curvatures at the point whose outward normal is n (γ, φ): along the
+// section through the z axis and across it, (κ_section, κ_across); for the pencil's pole
+// they are (κ1, κ2) at φ = 0.
+void ellipsoid_curvatures_at_normal(const Ellipsoid& e, double gamma, double phi,
+                                    double* kappa_section, double* kappa_across);
+// The area of the points whose normals have γ ∈ [γ0, γ1] and folded φ ∈ [φ0, φ1] (four
+// mirror copies), mm².
+double ellipsoid_normal_patch_area(const Ellipsoid& e, double gamma0, double gamma1, double phi0,
+                                   double phi1);
+
 struct McEllipsoidOptions {
   McOptions walk;            // σs', σa, g, η, photons, seed, batches; ring_edges_mm in s
+                             // (pencil) or ring_angles_deg, ring_width_deg (directional)
   Ellipsoid shape;
   std::vector<double> sector_deg = {0, 45, 90};  // folded φ of each sector's centre
   double sector_half_width_deg = 15;
 };
 
 struct McEllipsoidResult {
-  std::vector<double> ring_inner_mm, ring_outer_mm, ring_centre_mm;
+  std::vector<double> ring_inner_mm, ring_outer_mm, ring_centre_mm;  // directional: γ, degrees
   std::vector<std::vector<McEstimate>> exitance;  // [sector][ring], per unit incident power
-  McEstimate reflected;                           // fraction of the incident power
+                                                  // (directional: per unit irradiance)
+  McEstimate reflected;  // fraction of the incident power (directional: of the power on the
+                         // projected ellipse, specular reflection at entry included in the rest)
   std::uint64_t photons = 0;
 };
 

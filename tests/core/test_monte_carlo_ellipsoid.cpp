@@ -65,3 +65,37 @@ TEST_CASE("Ellipsoid MC: A = B = C is the sphere within statistics, and energy a
   // Nothing absorbed: all the entering power leaves, T0 = 1 − ((η − 1)/(η + 1))².
   CHECK(lossless.reflected.value == Approx(entry_transmittance(1.3)).margin(4 * lossless.reflected.standard_error + 1e-12));
 }
+
+TEST_CASE("Ellipsoid MC under the distant light: A = B = C is the sphere within statistics",
+          "[mc][ellipsoid]") {
+  const Ellipsoid sphere{6, 6, 6};
+  // By the Gauss map on a sphere: R² times the solid angle of the normals.
+  CHECK(ellipsoid_normal_patch_area(sphere, 0.2, 0.5, 0.1, 0.3) ==
+        Approx(4 * 36 * 0.2 * (std::cos(0.2) - std::cos(0.5))).epsilon(1e-12));
+  double ks = 0, ka = 0;
+  ellipsoid_curvatures_at_normal({12, 7, 5}, 0, 0, &ks, &ka);  // the pole: κ1 = c/a², κ2 = c/b²
+  CHECK(ks == Approx(5.0 / 144));
+  CHECK(ka == Approx(5.0 / 49));
+  McEllipsoidOptions o;
+  o.walk.sigma_s_per_mm = 1;
+  o.walk.sigma_a_per_mm = 0.01;
+  o.walk.photons = 200000;
+  o.walk.light = McLight::directional;
+  o.walk.ring_angles_deg = {20, 60, 90, 120};
+  o.walk.ring_width_deg = 10;
+  o.shape = sphere;
+  o.sector_deg = {0, 90};
+  const McEllipsoidResult e = mc_ellipsoid_cpu(o);
+  McOptions s = o.walk;
+  s.radius_mm = 6;
+  s.seed = 5;
+  const McResult rings = mc_estimate(s, mc_run_cpu(s));
+  for (std::size_t k = 0; k < 2; ++k)
+    for (std::size_t r = 0; r < 4; ++r) {
+      const McEstimate& a = e.exitance[k][r];
+      const McEstimate& b = rings.exitance[r];
+      INFO("sector " << k << " ring " << r << ": " << a.value << " +- " << a.standard_error
+                     << " against " << b.value << " +- " << b.standard_error);
+      CHECK(std::fabs(a.value - b.value) < 4 * std::hypot(a.standard_error, b.standard_error));
+    }
+}

@@ -10,6 +10,7 @@
 #include "arguments.h"
 #include "command_support.h"
 #include "command_tables.h"
+#include "lighting/distant_light.h"
 #include "monte_carlo_ellipsoid.h"
 #include "parameter_error.h"
 
@@ -33,12 +34,88 @@ Ellipsoid parse_ellipsoid(const std::string& spec) {
   return {v[0], v[1], v[2]};
 }
 
+// Under the distant light from +z: rings of γ in the two principal sections, beside the
+// lit sphere at the curvature each rule gives at the ring's point (lit at its centre angle).
+CommandTable mc_ellipsoid_lit_table(const std::vector<std::string>& args, const Arguments& a,
+                                    McOptions walk, const SphereModel& model,
+                                    const TableContext& context) {
+  McEllipsoidOptions o;
+  o.shape = parse_ellipsoid(*a.text("shape"));
+  o.walk = walk;
+  o.walk.light = McLight::directional;
+  o.sector_deg = {0, 90};
+  if (a.has("angles") == a.has("samples")) throw UsageError("give either --angles or --samples");
+  if (a.has("angles")) {
+    o.walk.ring_angles_deg = a.number_list("angles");
+  } else {
+    const long long n = *a.integer("samples");
+    if (n < 2 || n > 1000) throw ParameterError("samples", double(n), "[2, 1000]", "");
+    for (long long i = 0; i < n; ++i) o.walk.ring_angles_deg.push_back(180.0 * double(i) / double(n - 1));
+  }
+  o.walk.ring_width_deg = a.number("ring-width").value_or(4.0);
+  const auto start = std::chrono::steady_clock::now();
+  const McEllipsoidResult r = mc_ellipsoid_cpu(o, context.progress, context.cancel);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const Medium medium{walk.sigma_s_per_mm, walk.sigma_a_per_mm, walk.eta, walk.g};
+  LitOptions options;
+  options.model = model;
+  auto lit_at = [&](double radius, double gamma) -> double {
+    if (radius < min_radius_mm(medium)) return NAN;
+    return lit_profiles({medium}, radius, {gamma}, options).front().exact[0];
+  };
+  CommandTable t;
+  t.add("command", "sss-explorer mc " + quote_command_line(args));
+  t.add("parameters", "sigma_s'=" + format_number(walk.sigma_s_per_mm) + " mm^-1, sigma_a=" +
+                          format_number(walk.sigma_a_per_mm) + " mm^-1, eta=" + format_number(walk.eta) +
+                          ", g=" + format_number(walk.g) + ", shape=ellipsoid:" + format_number(o.shape.a) +
+                          "," + format_number(o.shape.b) + "," + format_number(o.shape.c) +
+                          ", photons=" + std::to_string(walk.photons) + ", seed=" + std::to_string(walk.seed));
+  std::ostringstream lines;
+  write_model_line(model, lines);
+  t.add_lines(lines.str());
+  t.add("light", "light: directional from +z over the projected ellipse (E0 pi A B); rings of gamma "
+                 "(the exit normal's angle to +z) +-" + format_number(0.5 * o.walk.ring_width_deg) +
+                 " deg in the principal sections (normal azimuth folded into [0, 90], within 15 deg of "
+                 "0: along x, or 90: along y); B/E0 per unit area");
+  t.add("rules", "rules, lit at the ring's centre angle on the sphere of the curvature at the point "
+                 "whose normal is there: planar = the flat surface; mean = (kappa_section + "
+                 "kappa_across)/2; directional = kappa_section, along the light's gradient");
+  char text[160];
+  std::snprintf(text, sizeof text, "%.4g s, %.4g photons/s", seconds, double(walk.photons) / seconds);
+  t.add("timing", std::string("cpu: ") + text,
+        {{"seconds", seconds}, {"photons_per_second", double(walk.photons) / seconds}});
+  constexpr bool kNanEmpty = true;
+  t.add_numbers("angle_deg", r.ring_centre_mm);
+  std::vector<double> planar;
+  for (double g : r.ring_centre_mm) planar.push_back(lit_at(INFINITY, g));
+  t.add_numbers("planar", planar, kNanEmpty);
+  for (std::size_t k = 0; k < o.sector_deg.size(); ++k) {
+    const std::string phi = format_number(o.sector_deg[k]);
+    std::vector<double> mc, se, mean, directional;
+    for (std::size_t i = 0; i < r.ring_centre_mm.size(); ++i) {
+      mc.push_back(r.exitance[k][i].value);
+      se.push_back(r.exitance[k][i].standard_error);
+      double ks = 0, ka = 0;
+      ellipsoid_curvatures_at_normal(o.shape, r.ring_centre_mm[i] * M_PI / 180, o.sector_deg[k] * M_PI / 180, &ks, &ka);
+      mean.push_back(lit_at(2 / (ks + ka), r.ring_centre_mm[i]));
+      directional.push_back(lit_at(1 / ks, r.ring_centre_mm[i]));
+    }
+    t.add_numbers("mc_" + phi, mc);
+    t.add_numbers("mc_stderr_" + phi, se);
+    t.add_numbers("mean_" + phi, mean, kNanEmpty);
+    t.add_numbers("directional_" + phi, directional, kNanEmpty);
+  }
+  return t;
+}
+
 CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Arguments& a,
                                 McOptions walk, const SphereModel& model,
                                 const TableContext& context) {
   if (a.has("radius")) throw UsageError("--radius is not for --shape (the semi-axes set the size)");
-  if (a.text("light").value_or("pencil") != "pencil")
-    throw UsageError("--shape: the pencil beam only so far (--light pencil)");
+  const std::string light = a.text("light").value_or("pencil");
+  if (light != "pencil" && light != "directional")
+    throw UsageError("--shape: --light pencil or directional");
+  if (light == "directional") return mc_ellipsoid_lit_table(args, a, walk, model, context);
   if (a.text("backend").value_or("cpu") != "cpu")
     throw UsageError("--shape runs on the CPU only (--backend cpu)");
   if (model.single_scattering) throw UsageError("--single-scattering is not computed with --shape");
