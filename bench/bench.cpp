@@ -43,6 +43,7 @@
 #include <thread>
 #include "readme_section.h"
 #include "lighting/environment.h"
+#include "monte_carlo_ellipsoid.h"
 #include "lighting/environment_response.h"
 #include "dipole.h"
 #include "geometry.h"
@@ -462,6 +463,28 @@ std::string mc_table(int runs) {
                     o.photons / t_cpu, o.photons / t_cl, 100 * t_cpu / t_cl);
     else
       std::snprintf(line, sizeof line, "| %s | %.3g | – | – |\n", c.name, o.photons / t_cpu);
+    md << line;
+  }
+  // Issue #23: the ellipsoid's walk (ray–quadric intersections, and its own tally by section
+  // arc length and direction) against the sphere's, the same medium and photons, CPU.
+  md << "\nThe ellipsoid (`mc --shape`, issue #23) against the sphere walk above (its first "
+        "row, measured again here), the same medium, pencil beam, 200,000 photons, CPU:\n\n"
+        "| shape | CPU photons/s | time per photon / sphere's |\n|---|---:|---:|\n";
+  sss::McOptions sphere;
+  sphere.photons = 200000;
+  sphere.radius_mm = 10;
+  sphere.ring_edges_mm = {0, 1, 2, 5, 10, 20};
+  const double t_sphere = median_seconds(n, [&] { sss::mc_run_cpu(sphere); });
+  std::snprintf(line, sizeof line, "| sphere R0 = 10 mm | %.3g | 1 |\n", sphere.photons / t_sphere);
+  md << line;
+  for (const sss::Ellipsoid& e : {sss::Ellipsoid{10, 10, 10}, sss::Ellipsoid{30, 10, 10}, sss::Ellipsoid{30, 20, 10}}) {
+    sss::McEllipsoidOptions eo;
+    eo.walk = sphere;
+    eo.walk.ring_edges_mm = {0, 1, 2, 5, 10, 15};
+    eo.shape = e;
+    const double t = median_seconds(n, [&] { sss::mc_ellipsoid_cpu(eo); });
+    std::snprintf(line, sizeof line, "| ellipsoid %g, %g, %g mm | %.3g | %.2f |\n", e.a, e.b, e.c,
+                  eo.walk.photons / t, t / t_sphere);
     md << line;
   }
   return md.str();
