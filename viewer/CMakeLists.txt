@@ -18,6 +18,7 @@ target_link_libraries(sss_files PUBLIC sss_core PkgConfig::STB tinyexr::tinyexr 
 
 add_library(sss_viewer STATIC
   sphere_table.cpp
+  shape_table.cpp
   gl/gl_api.cpp
   gl/shader.cpp
   gl/sphere_camera.cpp

@@ -416,3 +416,27 @@ TEST_CASE("render --env: tone maps, specular, and bad input", "[viewer][render][
   CHECK(run({"--env", "uniform", "--specular", "0"}).first == 2);
   CHECK(run({"--tone", "aces"}).first == 2);
 }
+
+TEST_CASE("render --shape ellipsoid: both halves drawn, the curvature glow past the terminator",
+          "[viewer][render][ellipsoid]") {
+  const double axes[3] = {20, 10, 10};
+  const std::vector<Medium> skin = rgb_of("Skin1");
+  const ShapeLitTable lit = make_shape_lit_table(skin, {}, 1.02 * 20.0 / 100);
+  const int side = 128, c = side / 2;
+  const Image im = render_ellipsoid_headless(axes, nullptr, &lit, side, side, 0, 90);
+  // Lit from the top: the top row of the silhouette lit on both halves.
+  CHECK(luminance(im, c - 20, c - 12) > 40);
+  CHECK(luminance(im, c + 20, c - 12) > 40);
+  // Below the terminator (the bottom half) the planar half is dark, the curved half glows.
+  CHECK(luminance(im, c - 20, c + 12) > luminance(im, c + 20, c + 12) + 10);
+  const ShapePencilTable pencil = make_shape_pencil_table(skin, {}, 15, 0.2);
+  const Image p = render_ellipsoid_headless(axes, &pencil, nullptr, side, side, 0, -1);
+  CHECK(luminance(p, c - 2, c) > 200);  // the entry point, at the image centre
+  std::ostringstream out, err;
+  CHECK(cli::run({"render", "--material", "Skin1", "--shape", "ellipsoid:20,10,10", "--width", "64",
+                  "--height", "64", "--out", std::string(SSS_TEST_OUTPUT_DIR) + "/ellipsoid.png"},
+                 out, err) == 0);
+  CHECK(cli::run({"render", "--material", "Skin1", "--shape", "ellipsoid:20,10", "--width", "64",
+                  "--height", "64", "--out", std::string(SSS_TEST_OUTPUT_DIR) + "/bad.png"},
+                 out, err) == 2);
+}

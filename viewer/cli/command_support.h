@@ -8,6 +8,8 @@
 #include <ostream>
 #include <string>
 
+#include "monte_carlo_ellipsoid.h"
+
 #include "medium.h"
 #include "renderer/renderer_models.h"
 #include "series_summer.h"
@@ -25,6 +27,9 @@ struct ResolvedMedium {
   double radius_mm = 0;
 };
 ResolvedMedium resolve_medium(const Arguments& a);
+// --shape ellipsoid:A,B,C (mm): UsageError naming what is wrong (mc_ellipsoid.cpp).
+Ellipsoid parse_ellipsoid(const std::string& spec);
+
 // --channel r|g|b (either case) as 0, 1, 2; UsageError otherwise.
 int channel_index(const std::string& channel);
 

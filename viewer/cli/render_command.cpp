@@ -98,6 +98,14 @@ OPTIONS
     --env-rotation DEG turns the environment about its +z, in [-360, 360]
     --tone T           drago (default), aces (ACES filmic, Narkowicz 2015) or linear, after
                        --exposure, the peak at 1 at 0 EV (Drago: at its L_d,max)
+    --shape ellipsoid:A,B,C
+                       an ellipsoid of semi-axes A, B, C mm seen along its C axis (issue #23),
+                       instead of the sphere (no --radius): left half the curvature-aware
+                       model as an engine would shade it (the planar profile times the
+                       curvature correction at the directional curvature towards each exit,
+                       or under --light the lit sphere table at each point's curvature
+                       along the light's gradient), right half the planar one;
+                       --model paper|best picks the model
     --specular ROUGH   add a specular layer (with --env): GGX with the exact Fresnel
                        reflectance of eta, each sun exactly, the smooth part at the mirror
                        direction with band l attenuated by exp(-(alpha l)^2/2), alpha =
@@ -133,7 +141,7 @@ struct Scene {
   std::optional<double> light_polar_deg;  // --light: the distant light, else the pencil beam
 };
 
-Scene resolve_scene(const Arguments& a) {
+Scene resolve_scene(const Arguments& a, bool needs_radius = true) {
   Scene sc;
   if (const auto name = a.text("material")) {
     const Material* m = find_material(*name);
@@ -155,8 +163,8 @@ Scene resolve_scene(const Arguments& a) {
   if (const auto eta = a.number("eta"))
     for (Medium& m : sc.rgb) m.eta = *eta;
   const auto radius = a.number("radius");
-  if (!radius) throw UsageError("missing --radius");
-  sc.radius = *radius;
+  if (!radius && needs_radius) throw UsageError("missing --radius");
+  sc.radius = radius.value_or(10);
   const auto width = a.integer("width"), height = a.integer("height");
   if (!width || !height) throw UsageError("missing --width or --height");
   if (*width < 16 || *width > 8192)
@@ -355,10 +363,53 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
 int run_render(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded("render", err, [&] {
     std::vector<std::string> options = kSceneOptions;
-    options.insert(options.end(), {"right", "env", "env-rotation", "sh-order", "tone", "specular"});
+    options.insert(options.end(), {"right", "env", "env-rotation", "sh-order", "tone", "specular",
+                                   "shape", "model"});
     const Arguments a(args, options, {"help"});
     if (a.has("help")) {
       out << kRenderHelp;
+      return 0;
+    }
+    if (a.has("shape")) {
+      if (a.has("radius")) throw UsageError("--radius is not for --shape (the semi-axes set the size)");
+      if (a.has("env") || a.has("right")) throw UsageError("--shape: --env and --right are not drawn yet");
+      const Scene sc = resolve_scene(a, false);
+      const Ellipsoid e = parse_ellipsoid(*a.text("shape"));
+      const double axes[3] = {e.a, e.b, e.c};
+      SphereModel model;
+      if (const auto m = a.text("model")) {
+        const auto preset = preset_from_name(*m);
+        if (!preset) throw UsageError("--model: '" + *m + "' is not one of paper, best");
+        model = preset_model(*preset);
+      }
+      // The largest normal curvature anywhere: at an axis tip, p/q² for semi-axes p ≠ q.
+      const double kappa_max = 1.02 * std::max({e.a / (e.b * e.b), e.a / (e.c * e.c), e.b / (e.a * e.a),
+                                                e.b / (e.c * e.c), e.c / (e.a * e.a), e.c / (e.b * e.b)});
+      Image image;
+      std::ostringstream details;
+      if (sc.light_polar_deg) {
+        const ShapeLitTable lit = make_shape_lit_table(sc.rgb, model, kappa_max);
+        image = render_ellipsoid_headless(axes, nullptr, &lit, int(sc.width), int(sc.height),
+                                          float(sc.exposure), *sc.light_polar_deg);
+        details << "a distant light " << format_number(*sc.light_polar_deg) << " deg from the view";
+      } else {
+        double shortest = INFINITY;
+        for (double phi : {0.0, M_PI / 4, M_PI / 2}) shortest = std::min(shortest, section_arc_length(e, phi, M_PI / 2));
+        const ShapePencilTable pencil =
+            make_shape_pencil_table(sc.rgb, model, std::min(shortest, 30.0), 1.02 * std::max(e.kappa1(), e.kappa2()));
+        image = render_ellipsoid_headless(axes, &pencil, nullptr, int(sc.width), int(sc.height),
+                                          float(sc.exposure), -1);
+        details << "the pencil beam at the pole, the near half shown to s = "
+                << format_number(pencil.max_distance_mm) << " mm";
+      }
+      if (!write_png(sc.path, image.width, image.height, image.rgba)) {
+        err << "sss-explorer render: cannot write " << sc.path << "\n";
+        return 1;
+      }
+      err << "sss-explorer render: wrote " << sc.path << " (" << image.width << "x" << image.height
+          << ", " << sc.what << ", ellipsoid " << format_number(e.a) << ", " << format_number(e.b)
+          << ", " << format_number(e.c) << " mm, model " << model_label(model) << "; " << details.str()
+          << "; left curvature-aware (directional rule), right planar; GL: " << image.renderer << ")\n";
       return 0;
     }
     const Scene sc = resolve_scene(a);

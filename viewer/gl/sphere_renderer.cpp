@@ -211,6 +211,67 @@ vec3 shade(vec2 q, float r2) {
 }
 )";
 
+// An ellipsoid x²/A² + y²/B² + z²/C² = 1 seen along −z (issue #23), the image plane in units
+// of max(A, B); each point shaded from tables as an engine would, the left half with the
+// curvature-aware model, the right half with the planar one (κ = 0):
+// - pencil (mode 0), entering at the pole (0, 0, C): α' R_plane(s) C(s, κ(φ)), s the section
+//   arc length from the pole (8-point Gauss–Legendre), κ(φ) = (C/A²) cos²φ + (C/B²) sin²φ;
+//   the table's row 0 is R_plane over s, rows 1..K C(s, κ_j), κ_j = j κ_max/(K − 1);
+// - distant light (mode 1): B/E0 of the lit sphere at the point's γ and its normal curvature
+//   along the light's gradient; the table's rows are κ_j, its columns γ = 0..180°.
+const char* const kShapeMain = R"(
+uniform vec3 axes;
+uniform int mode;
+uniform int columns, rows;   // the table's width, and its curvature rows K
+uniform float s_max, k_max;
+uniform vec3 light;          // towards the light, world coordinates (mode 1)
+vec3 row_at(float u, int row) {  // linear along the row, at its texel centre
+  return texture(table, vec2(u, (float(row) + 0.5) / float(textureSize(table, 0).y))).rgb;
+}
+vec3 by_curvature(float u, float kappa, int first_row) {
+  float f = clamp(kappa / k_max, 0.0, 1.0) * float(rows - 1);
+  int j = min(int(floor(f)), rows - 2);
+  return mix(row_at(u, first_row + j), row_at(u, first_row + j + 1), f - float(j));
+}
+vec3 shade(vec2 q, float r2) {
+  float m = max(axes.x, axes.y);
+  vec2 xy = q * m;
+  float e = xy.x * xy.x / (axes.x * axes.x) + xy.y * xy.y / (axes.y * axes.y);
+  if (e >= 1.0) return vec3(0.0);
+  vec3 pt = vec3(xy, axes.z * sqrt(1.0 - e));
+  bool right = p.x >= 0.0;
+  if (mode == 0) {
+    float phi = atan(pt.y, pt.x), c = cos(phi), s = sin(phi);
+    float rp = 1.0 / sqrt(c * c / (axes.x * axes.x) + s * s / (axes.y * axes.y));
+    float t = atan(length(pt.xy) / rp, pt.z / axes.z);
+    const float node[4] = float[4](0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363);
+    const float weight[4] = float[4](0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763);
+    float arc = 0.0;
+    for (int k = 0; k < 8; ++k) {
+      float x = k < 4 ? -node[3 - k] : node[k - 4], w = k < 4 ? weight[3 - k] : weight[k - 4];
+      float tau = 0.5 * t * (x + 1.0);
+      arc += 0.5 * t * w * sqrt(rp * rp * cos(tau) * cos(tau) + axes.z * axes.z * sin(tau) * sin(tau));
+    }
+    if (arc >= s_max) return vec3(0.0);
+    float u = arc / s_max;
+    vec3 plane = row_at(u, 0);
+    if (right) return plane;
+    float kappa = axes.z / (axes.x * axes.x) * c * c + axes.z / (axes.y * axes.y) * s * s;
+    return plane * by_curvature(u, kappa, 1);
+  }
+  vec3 g = vec3(pt.x / (axes.x * axes.x), pt.y / (axes.y * axes.y), pt.z / (axes.z * axes.z));
+  vec3 n = normalize(g);
+  float gamma = degrees(atan(length(cross(n, light)), dot(n, light)));
+  float u = (gamma / 180.0 * float(columns - 1) + 0.5) / float(columns);
+  if (right) return row_at(u, 0);
+  vec3 tangent = light - dot(light, n) * n;
+  tangent = length(tangent) > 1e-6 ? normalize(tangent) : vec3(1.0, 0.0, 0.0);
+  vec3 h = 2.0 / (axes * axes);
+  float kappa = dot(h, tangent * tangent) / (2.0 * length(g));
+  return by_curvature(u, kappa, 0);
+}
+)";
+
 constexpr double kWorldMax = 100.0;  // the peak's world luminance at exposure 0
 
 GLuint make_texture(const Api& gl) {
@@ -239,8 +300,11 @@ bool SphereRenderer::init(const Api& api, std::string* error) {
   const std::string env = std::string(kFragmentCommon) + kEnvMain;
   env_program_ = link_program(api, kVertexShader, env.c_str(), error);
   if (!env_program_) return false;
+  const std::string shape = std::string(kFragmentCommon) + kShapeMain;
+  shape_program_ = link_program(api, kVertexShader, shape.c_str(), error);
+  if (!shape_program_) return false;
   for (auto [program, u] : {std::pair{pencil_program_, &pencil_}, std::pair{lit_program_, &lit_},
-                            std::pair{env_program_, &env_}}) {
+                            std::pair{env_program_, &env_}, std::pair{shape_program_, &shape_}}) {
     u->table = api.GetUniformLocation(program, "table");
     u->aspect = api.GetUniformLocation(program, "aspect");
     u->centre = api.GetUniformLocation(program, "centre");
@@ -260,6 +324,7 @@ bool SphereRenderer::init(const Api& api, std::string* error) {
   u_env_eta_ = api.GetUniformLocation(env_program_, "eta");
   env_texture_ = make_texture(api);
   env_lit_texture_ = make_texture(api);
+  shape_texture_ = make_texture(api);
   u_samples_ = api.GetUniformLocation(pencil_program_, "samples");
   u_hemispheres_ = api.GetUniformLocation(pencil_program_, "hemispheres");
   u_head_on_ = api.GetUniformLocation(pencil_program_, "head_on");
@@ -380,6 +445,50 @@ void SphereRenderer::draw_environment(int x, int y, int width, int height, float
   finish();
 }
 
+void SphereRenderer::draw_ellipsoid(int x, int y, int width, int height, float exposure,
+                                    const double axes_mm[3], const ShapePencilTable& table) const {
+  const Api& gl = *api_;
+  std::vector<float> texels(table.plane_rgb);
+  texels.insert(texels.end(), table.correction_rgb.begin(), table.correction_rgb.end());
+  gl.BindTexture(GL_TEXTURE_2D, shape_texture_);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, int(table.distances), int(table.curvatures + 1), 0,
+                GL_RGB, GL_FLOAT, texels.data());
+  set_texture_parameters(gl, GL_LINEAR);
+  begin(shape_program_, shape_, shape_texture_, x, y, width, height, exposure,
+        table.peak_luminance > 0 ? table.peak_luminance : 1, SphereCamera{});
+  const GLuint p = shape_program_;
+  gl.Uniform3f(gl.GetUniformLocation(p, "axes"), float(axes_mm[0]), float(axes_mm[1]), float(axes_mm[2]));
+  gl.Uniform1i(gl.GetUniformLocation(p, "mode"), 0);
+  gl.Uniform1i(gl.GetUniformLocation(p, "columns"), int(table.distances));
+  gl.Uniform1i(gl.GetUniformLocation(p, "rows"), int(table.curvatures));
+  gl.Uniform1f(gl.GetUniformLocation(p, "s_max"), float(table.max_distance_mm));
+  gl.Uniform1f(gl.GetUniformLocation(p, "k_max"), float(table.max_curvature_per_mm));
+  finish();
+}
+
+void SphereRenderer::draw_ellipsoid_lit(int x, int y, int width, int height, float exposure,
+                                        const double axes_mm[3], const ShapeLitTable& table,
+                                        const Vec3& towards_light) const {
+  const Api& gl = *api_;
+  gl.BindTexture(GL_TEXTURE_2D, shape_texture_);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, int(table.angles), int(table.curvatures), 0, GL_RGB,
+                GL_FLOAT, table.rgb.data());
+  set_texture_parameters(gl, GL_LINEAR);
+  begin(shape_program_, shape_, shape_texture_, x, y, width, height, exposure,
+        table.peak_luminance > 0 ? table.peak_luminance : 1, SphereCamera{});
+  const GLuint p = shape_program_;
+  gl.Uniform3f(gl.GetUniformLocation(p, "axes"), float(axes_mm[0]), float(axes_mm[1]), float(axes_mm[2]));
+  gl.Uniform1i(gl.GetUniformLocation(p, "mode"), 1);
+  gl.Uniform1i(gl.GetUniformLocation(p, "columns"), int(table.angles));
+  gl.Uniform1i(gl.GetUniformLocation(p, "rows"), int(table.curvatures));
+  gl.Uniform1f(gl.GetUniformLocation(p, "k_max"), float(table.max_curvature_per_mm));
+  gl.Uniform3f(gl.GetUniformLocation(p, "light"), float(towards_light.x), float(towards_light.y),
+               float(towards_light.z));
+  finish();
+}
+
 void SphereRenderer::upload(const LitTable& table) {
   const Api& gl = *api_;
   lit_samples_ = static_cast<int>(table.samples());
@@ -442,13 +551,13 @@ void SphereRenderer::draw_lit(int x, int y, int width, int height, float exposur
 
 void SphereRenderer::destroy() {
   if (!api_) return;
-  for (GLuint* texture : {&pencil_texture_, &lit_texture_, &env_texture_, &env_lit_texture_})
+  for (GLuint* texture : {&pencil_texture_, &lit_texture_, &env_texture_, &env_lit_texture_, &shape_texture_})
     if (*texture) api_->DeleteTextures(1, texture);
   if (vao_) api_->DeleteVertexArrays(1, &vao_);
-  for (GLuint* program : {&pencil_program_, &lit_program_, &env_program_})
+  for (GLuint* program : {&pencil_program_, &lit_program_, &env_program_, &shape_program_})
     if (*program) api_->DeleteProgram(*program);
-  pencil_texture_ = lit_texture_ = env_texture_ = env_lit_texture_ = vao_ = 0;
-  pencil_program_ = lit_program_ = env_program_ = 0;
+  pencil_texture_ = lit_texture_ = env_texture_ = env_lit_texture_ = shape_texture_ = vao_ = 0;
+  pencil_program_ = lit_program_ = env_program_ = shape_program_ = 0;
 }
 
 }  // namespace sss::gl

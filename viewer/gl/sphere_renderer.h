@@ -12,6 +12,7 @@
 
 #include "gl/gl_api.h"
 #include "gl/sphere_camera.h"
+#include "shape_table.h"
 #include "sphere_table.h"
 
 namespace sss::gl {
@@ -56,6 +57,15 @@ class SphereRenderer {
                         const SphereCamera& camera, double rotation_deg,
                         const Specular& specular = {}) const;
   void set_tone_map(ToneMap t) { tone_ = t; }
+  // An ellipsoid of semi-axes A, B, C (mm) seen along −z (issue #23), left half the
+  // curvature-aware profile, right half the planar one: under the pencil beam at the pole,
+  // and under a distant light (towards_light in world coordinates). The tables are uploaded
+  // by each call.
+  void draw_ellipsoid(int x, int y, int width, int height, float exposure, const double axes_mm[3],
+                      const ShapePencilTable& table) const;
+  void draw_ellipsoid_lit(int x, int y, int width, int height, float exposure,
+                          const double axes_mm[3], const ShapeLitTable& table,
+                          const Vec3& towards_light) const;
   void destroy();
   ~SphereRenderer() { destroy(); }
 
@@ -90,6 +100,8 @@ class SphereRenderer {
   int env_lmax_ = 0, env_diffuse_lmax_ = 0, env_lit_samples_ = 0;
   std::vector<EnvironmentSun> env_suns_;
   ToneMap tone_ = ToneMap::drago;
+  GLuint shape_program_ = 0, shape_texture_ = 0;
+  ViewUniforms shape_;
 };
 
 }  // namespace sss::gl

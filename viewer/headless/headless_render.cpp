@@ -74,6 +74,18 @@ double median_ms(std::vector<double> times) {
 
 }  // namespace
 
+Image render_ellipsoid_headless(const double axes_mm[3], const ShapePencilTable* pencil,
+                                const ShapeLitTable* lit, int width, int height, float exposure,
+                                double light_polar_deg) {
+  return render_with(width, height, [&](const gl::Api&, gl::SphereRenderer& renderer) {
+    if (lit)
+      renderer.draw_ellipsoid_lit(0, 0, width, height, exposure, axes_mm, *lit,
+                                  gl::light_direction(light_polar_deg, 0.0));
+    else
+      renderer.draw_ellipsoid(0, 0, width, height, exposure, axes_mm, *pencil);
+  });
+}
+
 double environment_frame_milliseconds(const EnvironmentShading& shading, int width, int height,
                                       int frames) {
   std::vector<double> times;

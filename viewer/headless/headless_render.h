@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "shape_table.h"
 #include "sphere_table.h"
 
 namespace sss {
@@ -29,6 +30,13 @@ Image render_lit_sphere_headless(const LitTable& table, int width, int height, f
 Image render_environment_sphere_headless(const EnvironmentShading& shading, int width, int height,
                                          float exposure, double rotation_deg, int tone_map,
                                          bool specular, double roughness, double eta);
+
+// An ellipsoid (semi-axes in mm) under the pencil beam at its pole or (light_polar_deg
+// given, ≥ 0) a distant light that far from the view direction towards the top: left half
+// curvature-aware, right half planar (issue #23).
+Image render_ellipsoid_headless(const double axes_mm[3], const ShapePencilTable* pencil,
+                                const ShapeLitTable* lit, int width, int height, float exposure,
+                                double light_polar_deg);
 
 // For the benchmark: `frames` frames of the sphere under the environment, turning between
 // frames (a uniform only); the median frame time in ms.
