@@ -6,6 +6,7 @@
 #include <mutex>
 #include <thread>
 
+#include "lighting/distant_light.h"
 #include "numerics/quadrature.h"
 #include "parameter_error.h"
 #include "sphere_series.h"  // Cancelled
@@ -271,6 +272,44 @@ McEllipsoidResult mc_ellipsoid_cpu(const McEllipsoidOptions& o, const McProgress
   out.reflected = batch_estimate(total.photons, total.reflected, directional ? 1.0 : t0);
   for (std::uint64_t n : total.photons) out.photons += n;
   return out;
+}
+
+EllipsoidRules ellipsoid_rules(const McEllipsoidOptions& o, const SphereModel& model) {
+  EllipsoidRules r;
+  const std::size_t ns = o.sector_deg.size();
+  r.mean.assign(ns, {});
+  r.directional.assign(ns, {});
+  if (o.walk.light == McLight::pencil) {
+    auto rule = [&](double radius) {
+      McOptions sphere = o.walk;
+      sphere.light = McLight::pencil;
+      sphere.radius_mm = radius;
+      return diffusion_rings(sphere, model).model;
+    };
+    r.planar = rule(INFINITY);
+    const std::vector<double> mean = rule(2 / (o.shape.kappa1() + o.shape.kappa2()));
+    for (std::size_t k = 0; k < ns; ++k) {
+      r.mean[k] = mean;
+      r.directional[k] = rule(1 / o.shape.kappa(o.sector_deg[k] * kDegree));
+    }
+    return r;
+  }
+  const Medium medium{o.walk.sigma_s_per_mm, o.walk.sigma_a_per_mm, o.walk.eta, o.walk.g};
+  LitOptions options;
+  options.model = model;
+  auto lit_at = [&](double radius, double gamma) -> double {
+    if (radius < min_radius_mm(medium)) return NAN;
+    return lit_profiles({medium}, radius, {gamma}, options).front().exact[0];
+  };
+  for (double g : o.walk.ring_angles_deg) r.planar.push_back(lit_at(INFINITY, g));
+  for (std::size_t k = 0; k < ns; ++k)
+    for (double g : o.walk.ring_angles_deg) {
+      double ks = 0, ka = 0;
+      ellipsoid_curvatures_at_normal(o.shape, g * kDegree, o.sector_deg[k] * kDegree, &ks, &ka);
+      r.mean[k].push_back(lit_at(2 / (ks + ka), g));
+      r.directional[k].push_back(lit_at(1 / ks, g));
+    }
+  return r;
 }
 
 }  // namespace sss

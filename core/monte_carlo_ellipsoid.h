@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "monte_carlo.h"
+#include "sphere/sphere_model.h"
 
 namespace sss {
 
@@ -68,6 +69,23 @@ struct McEllipsoidResult {
                          // projected ellipse, specular reflection at entry included in the rest)
   std::uint64_t photons = 0;
 };
+
+// The curvature rules a renderer could use, on the tally's rings (issue #23), each the
+// sphere `model` (sphere/sphere_model.h) at the radius the rule gives; NaN where that sphere
+// has no solution (R0 < 1.01 z0):
+//   planar       the model on the half-space
+//   mean         on the sphere of the mean curvature: at the pole (pencil), or at the point
+//                whose normal is the ring's (light: (κ_section + κ_across)/2 there)
+//   directional  on the sphere of the normal curvature along each sector's direction at the
+//                pole (pencil, Euler), or along the light's gradient at the point (light:
+//                κ_section)
+// Pencil: ring-averaged as the sphere Monte Carlo's columns are (diffusion_rings); light:
+// lit at the ring's centre angle.
+struct EllipsoidRules {
+  std::vector<double> planar;                     // [ring]
+  std::vector<std::vector<double>> mean, directional;  // [sector][ring]
+};
+EllipsoidRules ellipsoid_rules(const McEllipsoidOptions& options, const SphereModel& model);
 
 // Throws ParameterError (the walk's options; semi-axes in [0.1, 1e4] mm; sectors within
 // [0, 90]; ring edges increasing in [0, the shortest half section]).

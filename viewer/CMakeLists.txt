@@ -42,6 +42,7 @@ add_library(sss_viewer STATIC
   app/figures/preintegrated_lut_figure.cpp
   app/figures/model_scoreboard_figure.cpp
   app/figures/environment_figure.cpp
+  app/figures/beyond_sphere_figure.cpp
   app/figure_launch.cpp
   app/mc_accumulator.cpp
 )

@@ -26,5 +26,6 @@ Figure lit_spheres_figure(const FigureRequest& request);
 Figure preintegrated_lut_figure(const FigureRequest& request);
 Figure model_scoreboard_figure(const FigureRequest& request);
 Figure environment_figure(const FigureRequest& request);
+Figure beyond_sphere_figure(const FigureRequest& request);
 
 }  // namespace sss

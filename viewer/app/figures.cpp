@@ -545,7 +545,8 @@ const std::vector<std::string>& figure_names() {
                                                  "curvature-map",  "radius-threshold",
                                                  "mc-validation",  "terminator",
                                                  "lit-spheres",    "preintegrated-lut",
-                                                 "model-scoreboard", "environment"};
+                                                 "model-scoreboard", "environment",
+                                                 "beyond-sphere"};
   return names;
 }
 
@@ -562,6 +563,7 @@ Figure make_figure(const FigureRequest& r) {
   if (r.name == "preintegrated-lut") return preintegrated_lut_figure(r);
   if (r.name == "model-scoreboard") return model_scoreboard_figure(r);
   if (r.name == "environment") return environment_figure(r);
+  if (r.name == "beyond-sphere") return beyond_sphere_figure(r);
   throw std::invalid_argument("unknown figure '" + r.name + "'");
 }
 

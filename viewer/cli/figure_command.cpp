@@ -82,6 +82,13 @@ FIGURES
                       F. Seconds.
                       options: --photons N (default 1e6 per environment) --seed K
                                --max-rel-stderr F (default 0.05) --radius R
+    beyond-sphere     Skin1 red in ellipsoids 30:10:10 and 30:20:10 mm (issue #23): the
+                      pencil beam at the pole and the distant light, the planar profile,
+                      the sphere at the mean and at the directional curvature (the best
+                      model, beam/robin) over `mc --shape`, along both principal
+                      directions. Seconds.
+                      options: --photons N (default 1e6 per case) --seed K
+                               --max-rel-stderr F (default 0.05)
     all               every figure above, with its defaults and the options that apply
 
     Every figure writes DIR/NAME.png, DIR/NAME.csv (its data; '#' lines give the
@@ -107,6 +114,7 @@ const std::map<std::string, std::set<std::string>> kFigureOptions = {
     {"preintegrated-lut", {}},
     {"model-scoreboard", {"photons", "seed", "max-rel-stderr"}},
     {"environment", {"photons", "seed", "max-rel-stderr", "radius"}},
+    {"beyond-sphere", {"photons", "seed", "max-rel-stderr"}},
 };
 
 const std::map<std::string, std::string> kWhatItShows = {
@@ -147,6 +155,11 @@ const std::map<std::string, std::string> kWhatItShows = {
      "The sphere under real lighting: Skin1 red at R0 = 10 mm in RH01's three environments "
      "and under a sun over a sky, the paper's exact model, the best model (beam/robin), the "
      "dipole, the flat surface and wrap shading, each over photon transport patch by patch."},
+    {"beyond-sphere",
+     "Beyond the sphere: Skin1 red in ellipsoids 30:10:10 and 30:20:10 mm under the pencil beam "
+     "at the pole and the distant light, the planar profile, the sphere at the mean curvature "
+     "and at the directional curvature, each over photon transport along the principal "
+     "directions."},
 };
 
 std::string figure_list() {
@@ -256,7 +269,7 @@ FigureRequest request_for(const std::string& name, const Arguments& a, bool all)
     const long long seed = a.integer("seed").value_or(1);
     if (seed < 0) throw ParameterError("seed", double(seed), "[0, 2^63)", "");
     r.seed = std::uint64_t(seed);
-    if (name == "model-scoreboard" || name == "environment") {
+    if (name == "model-scoreboard" || name == "environment" || name == "beyond-sphere") {
       r.max_rel_stderr = a.number("max-rel-stderr").value_or(0.05);
       require_in_range("max-rel-stderr", r.max_rel_stderr, 1e-4, 1, "");
     }

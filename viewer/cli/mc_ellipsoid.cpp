@@ -56,13 +56,7 @@ CommandTable mc_ellipsoid_lit_table(const std::vector<std::string>& args, const 
   const auto start = std::chrono::steady_clock::now();
   const McEllipsoidResult r = mc_ellipsoid_cpu(o, context.progress, context.cancel);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const Medium medium{walk.sigma_s_per_mm, walk.sigma_a_per_mm, walk.eta, walk.g};
-  LitOptions options;
-  options.model = model;
-  auto lit_at = [&](double radius, double gamma) -> double {
-    if (radius < min_radius_mm(medium)) return NAN;
-    return lit_profiles({medium}, radius, {gamma}, options).front().exact[0];
-  };
+  const EllipsoidRules rules = ellipsoid_rules(o, model);
   CommandTable t;
   t.add("command", "sss-explorer mc " + quote_command_line(args));
   t.add("parameters", "sigma_s'=" + format_number(walk.sigma_s_per_mm) + " mm^-1, sigma_a=" +
@@ -86,24 +80,18 @@ CommandTable mc_ellipsoid_lit_table(const std::vector<std::string>& args, const 
         {{"seconds", seconds}, {"photons_per_second", double(walk.photons) / seconds}});
   constexpr bool kNanEmpty = true;
   t.add_numbers("angle_deg", r.ring_centre_mm);
-  std::vector<double> planar;
-  for (double g : r.ring_centre_mm) planar.push_back(lit_at(INFINITY, g));
-  t.add_numbers("planar", planar, kNanEmpty);
+  t.add_numbers("planar", rules.planar, kNanEmpty);
   for (std::size_t k = 0; k < o.sector_deg.size(); ++k) {
     const std::string phi = format_number(o.sector_deg[k]);
-    std::vector<double> mc, se, mean, directional;
-    for (std::size_t i = 0; i < r.ring_centre_mm.size(); ++i) {
-      mc.push_back(r.exitance[k][i].value);
-      se.push_back(r.exitance[k][i].standard_error);
-      double ks = 0, ka = 0;
-      ellipsoid_curvatures_at_normal(o.shape, r.ring_centre_mm[i] * M_PI / 180, o.sector_deg[k] * M_PI / 180, &ks, &ka);
-      mean.push_back(lit_at(2 / (ks + ka), r.ring_centre_mm[i]));
-      directional.push_back(lit_at(1 / ks, r.ring_centre_mm[i]));
+    std::vector<double> mc, se;
+    for (const McEstimate& e : r.exitance[k]) {
+      mc.push_back(e.value);
+      se.push_back(e.standard_error);
     }
     t.add_numbers("mc_" + phi, mc);
     t.add_numbers("mc_stderr_" + phi, se);
-    t.add_numbers("mean_" + phi, mean, kNanEmpty);
-    t.add_numbers("directional_" + phi, directional, kNanEmpty);
+    t.add_numbers("mean_" + phi, rules.mean[k], kNanEmpty);
+    t.add_numbers("directional_" + phi, rules.directional[k], kNanEmpty);
   }
   return t;
 }
@@ -131,13 +119,7 @@ CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Argu
   const McEllipsoidResult r = mc_ellipsoid_cpu(o, context.progress, context.cancel);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // The rules: the chosen sphere model's profile, ring-averaged as the sphere Monte Carlo's
-  // columns are (diffusion_rings), at the radius each rule gives.
-  auto rule = [&](double radius) {
-    McOptions sphere = o.walk;
-    sphere.radius_mm = radius;
-    return diffusion_rings(sphere, model).model;
-  };
+  const EllipsoidRules rules = ellipsoid_rules(o, model);
   const double k1 = o.shape.kappa1(), k2 = o.shape.kappa2(), mean = 0.5 * (k1 + k2);
   CommandTable t;
   t.add("command", "sss-explorer mc " + quote_command_line(args));
@@ -170,8 +152,8 @@ CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Argu
         {{"seconds", seconds}, {"photons_per_second", double(walk.photons) / seconds}});
   constexpr bool kNanEmpty = true;
   t.add_numbers("distance_mm", r.ring_centre_mm);
-  t.add_numbers("planar", rule(INFINITY), kNanEmpty);
-  t.add_numbers("mean", rule(1 / mean), kNanEmpty);
+  t.add_numbers("planar", rules.planar, kNanEmpty);
+  t.add_numbers("mean", rules.mean[0], kNanEmpty);
   for (std::size_t k = 0; k < o.sector_deg.size(); ++k) {
     const std::string phi = format_number(o.sector_deg[k]);
     std::vector<double> mc, se;
@@ -181,7 +163,7 @@ CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Argu
     }
     t.add_numbers("mc_" + phi, mc);
     t.add_numbers("mc_stderr_" + phi, se);
-    t.add_numbers("directional_" + phi, rule(1 / o.shape.kappa(o.sector_deg[k] * M_PI / 180)), kNanEmpty);
+    t.add_numbers("directional_" + phi, rules.directional[k], kNanEmpty);
   }
   return t;
 }
