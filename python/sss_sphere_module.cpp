@@ -296,6 +296,7 @@ py::dict call(const Command& c, const py::kwargs& kwargs) {
 const Command kProfile{"profile", profile_table, profile_options};
 const Command kLit{"lit", lit_table, lit_options};
 const Command kMc{"mc", mc_table, mc_options};
+const Command kCurvature{"curvature-table", curvature_table_table, curvature_table_options};
 
 std::string doc(const Command& c, const char* help, const char* example) {
   std::string keywords;
@@ -342,6 +343,10 @@ PYBIND11_MODULE(sss_sphere, m) {
             .c_str());
   m.def("lit", [](py::kwargs kw) { return call(kLit, kw); },
         doc(kLit, kLitHelp, "sss_sphere.lit(sigma_s=1, sigma_a=0.01, radius=5, samples=19)")
+            .c_str());
+  m.def("curvature_table", [](py::kwargs kw) { return call(kCurvature, kw); },
+        doc(kCurvature, kCurvatureTableHelp,
+            "sss_sphere.curvature_table(material='Skin1', model='best', distances=32, curvatures=9)")
             .c_str());
   m.def("mc", [](py::kwargs kw) { return call(kMc, kw); },
         doc(kMc, kMcHelp,

@@ -397,3 +397,23 @@ def test_concurrent_calls_give_the_sequential_results():
             elif name != "meta":
                 # mc too: its chunks are merged in photon order, whatever the threads did
                 assert np.array_equal(e[name], g[name], equal_nan=True), name
+
+
+def test_curvature_table_matches_the_command_line_file(tmp_path):
+    # Issue #23: the module's columns are the CSV curvature-table writes, number for number.
+    res = sss_sphere.curvature_table(material="Skin1", model="best", distances=8, curvatures=5)
+    out = tmp_path / "c.csv"
+    subprocess.run([EXPLORER, "curvature-table", "--material", "Skin1", "--model", "best",
+                    "--distances", "8", "--curvatures", "5", "--out", str(out)], check=True,
+                   capture_output=True)
+    rows = [line.split(",") for line in out.read_text().splitlines()
+            if line and not line.startswith("#")]
+    assert rows[0] == ["kappa_per_mm", "distance_mm", "r", "g", "b"]
+    body = np.array([[float(x) for x in r] for r in rows[1:]])
+    assert len(res["r"]) == 40
+    for k, name in enumerate(["kappa_per_mm", "distance_mm", "r", "g", "b"]):
+        # The CSV prints the shortest round-trip text of each double: the same doubles.
+        assert np.array_equal(res[name], body[:, k])
+    assert np.all(res["r"][res["kappa_per_mm"] == 0] == 1.0)  # C = 1 on the flat surface
+    with pytest.raises(sss_sphere.ParameterError, match="max-curvature"):
+        sss_sphere.curvature_table(material="Skin1", max_curvature=10)

@@ -108,6 +108,7 @@ int run_table_command(const std::string& command, const char* help,
 const std::vector<std::string>& profile_options();
 const std::vector<std::string>& lit_options();
 const std::vector<std::string>& mc_options();
+const std::vector<std::string>& curvature_table_options();
 
 // The tables. `args` is the argument vector `arguments` was parsed from (for the
 // '# command' line). Bad input throws UsageError or ParameterError, as the command line
@@ -116,6 +117,10 @@ CommandTable profile_table(const std::vector<std::string>& args, const Arguments
                            const TableContext& context);
 CommandTable lit_table(const std::vector<std::string>& args, const Arguments& arguments,
                        const TableContext& context);
+// curvature-table's C(s, kappa) as columns kappa_per_mm, distance_mm and one per channel
+// (the Python module's; the command line writes CSV/EXR files instead).
+CommandTable curvature_table_table(const std::vector<std::string>& args, const Arguments& arguments,
+                                   const TableContext& context);
 CommandTable mc_table(const std::vector<std::string>& args, const Arguments& arguments,
                       const TableContext& context);
 

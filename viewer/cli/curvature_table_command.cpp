@@ -10,6 +10,7 @@
 
 #include "arguments.h"
 #include "command_support.h"
+#include "command_tables.h"
 #include "commands.h"
 #include "lut_file.h"
 #include "materials.h"
@@ -70,7 +71,76 @@ std::size_t count_option(const Arguments& a, const char* name, std::size_t fallb
   return static_cast<std::size_t>(*v);
 }
 
+struct ResolvedCurvature {
+  std::vector<Medium> channels;
+  std::string material;
+  CurvatureTableSpec spec;
+};
+
+ResolvedCurvature resolve_curvature(const Arguments& a) {
+  ResolvedCurvature r;
+  std::vector<Medium>& channels = r.channels;
+  std::string& material = r.material;
+  CurvatureTableSpec& spec = r.spec;
+  if (const auto name = a.text("material")) {
+    const Material* m = find_material(*name);
+    if (!m) throw UsageError("--material: unknown material '" + *name + "' (known: " + material_names() + ")");
+    if (a.has("sigma-s") || a.has("sigma-a")) throw UsageError("give --material or --sigma-s/--sigma-a, not both");
+    for (int c = 0; c < 3; ++c) channels.push_back(m->channel(c));
+    material = m->name;
+  } else {
+    if (!a.has("sigma-s") || !a.has("sigma-a")) throw UsageError("give --material NAME, or --sigma-s and --sigma-a");
+    channels.push_back({*a.number("sigma-s"), *a.number("sigma-a"), 1.3});
+  }
+  if (const auto eta = a.number("eta"))
+    for (Medium& m : channels) m.eta = *eta;
+  if (const auto model = a.text("model")) {
+    if (a.has("source") || a.has("boundary")) throw UsageError("give --model or --source/--boundary, not both");
+    const auto preset = preset_from_name(*model);
+    if (!preset) throw UsageError("--model: '" + *model + "' is not one of paper, best");
+    spec.model = preset_model(*preset);
+  } else {
+    spec.model = resolve_model(a);
+  }
+  spec.distances = count_option(a, "distances", spec.distances);
+  spec.curvatures = count_option(a, "curvatures", spec.curvatures);
+  spec.max_distance_mm = a.number("max-distance").value_or(spec.max_distance_mm);
+  spec.max_curvature_per_mm = a.number("max-curvature").value_or(spec.max_curvature_per_mm);
+  return r;
+}
+
 }  // namespace
+
+const std::vector<std::string>& curvature_table_options() {
+  static const std::vector<std::string> options = {"material", "sigma-s", "sigma-a", "eta", "model",
+                                                   "source", "boundary", "distances", "max-distance",
+                                                   "curvatures", "max-curvature"};
+  return options;
+}
+
+CommandTable curvature_table_table(const std::vector<std::string>& args, const Arguments& a,
+                                   const TableContext&) {
+  const ResolvedCurvature rc = resolve_curvature(a);
+  const CurvatureTable t = curvature_table(rc.channels, rc.spec);
+  CommandTable out;
+  out.add("command", "sss-explorer curvature-table " + quote_command_line(args));
+  out.add("model", "model: " + model_label(rc.spec.model));
+  out.add("undefined", "undefined cells (beyond the antipode or below the error estimate, 0): " +
+                           std::to_string(t.undefined), {{"cells", double(t.undefined)}});
+  std::vector<double> kappa, distance;
+  std::vector<std::vector<double>> c(rc.channels.size());
+  for (std::size_t j = 0; j < rc.spec.curvatures; ++j)
+    for (std::size_t i = 0; i < rc.spec.distances; ++i) {
+      kappa.push_back(t.curvature_per_mm[j]);
+      distance.push_back(t.distance_mm[i]);
+      for (std::size_t k = 0; k < c.size(); ++k) c[k].push_back(t.at(j, i, k));
+    }
+  out.add_numbers("kappa_per_mm", kappa);
+  out.add_numbers("distance_mm", distance);
+  for (std::size_t k = 0; k < c.size(); ++k)
+    out.add_numbers(c.size() == 3 ? std::string(1, "rgb"[k]) : "c0", c[k]);
+  return out;
+}
 
 int run_curvature_table(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded("curvature-table", err, [&] {
@@ -79,33 +149,10 @@ int run_curvature_table(const std::vector<std::string>& args, std::ostream& out,
       out << kCurvatureTableHelp;
       return 0;
     }
-    std::vector<Medium> channels;
-    std::string material;
-    if (const auto name = a.text("material")) {
-      const Material* m = find_material(*name);
-      if (!m) throw UsageError("--material: unknown material '" + *name + "' (known: " + material_names() + ")");
-      if (a.has("sigma-s") || a.has("sigma-a")) throw UsageError("give --material or --sigma-s/--sigma-a, not both");
-      for (int c = 0; c < 3; ++c) channels.push_back(m->channel(c));
-      material = m->name;
-    } else {
-      if (!a.has("sigma-s") || !a.has("sigma-a")) throw UsageError("give --material NAME, or --sigma-s and --sigma-a");
-      channels.push_back({*a.number("sigma-s"), *a.number("sigma-a"), 1.3});
-    }
-    if (const auto eta = a.number("eta"))
-      for (Medium& m : channels) m.eta = *eta;
-    CurvatureTableSpec spec;
-    if (const auto model = a.text("model")) {
-      if (a.has("source") || a.has("boundary")) throw UsageError("give --model or --source/--boundary, not both");
-      const auto preset = preset_from_name(*model);
-      if (!preset) throw UsageError("--model: '" + *model + "' is not one of paper, best");
-      spec.model = preset_model(*preset);
-    } else {
-      spec.model = resolve_model(a);
-    }
-    spec.distances = count_option(a, "distances", spec.distances);
-    spec.curvatures = count_option(a, "curvatures", spec.curvatures);
-    spec.max_distance_mm = a.number("max-distance").value_or(spec.max_distance_mm);
-    spec.max_curvature_per_mm = a.number("max-curvature").value_or(spec.max_curvature_per_mm);
+    const ResolvedCurvature rc = resolve_curvature(a);
+    const std::vector<Medium>& channels = rc.channels;
+    const std::string& material = rc.material;
+    const CurvatureTableSpec& spec = rc.spec;
     const auto path = a.text("out");
     if (!path || path->empty()) throw UsageError("missing --out FILE.csv|FILE.exr");
     const auto format = lut_format_for(*path);
