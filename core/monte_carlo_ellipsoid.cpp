@@ -31,23 +31,6 @@ double section_parameter(const Ellipsoid& e, double phi, double s) {
   return 0.5 * (lo + hi);
 }
 
-struct Tally {
-  std::vector<std::uint64_t> photons;
-  std::vector<std::vector<double>> patch;  // [batch][sector · rings + ring]
-  std::vector<double> reflected;
-  void resize(int batches, std::size_t patches) {
-    photons.assign(batches, 0);
-    patch.assign(batches, std::vector<double>(patches, 0.0));
-    reflected.assign(batches, 0.0);
-  }
-  void merge(const Tally& o) {
-    for (std::size_t b = 0; b < photons.size(); ++b) {
-      photons[b] += o.photons[b];
-      reflected[b] += o.reflected[b];
-      for (std::size_t k = 0; k < patch[b].size(); ++k) patch[b][k] += o.patch[b][k];
-    }
-  }
-};
 
 }  // namespace
 
@@ -161,77 +144,120 @@ double ellipsoid_normal_patch_area(const Ellipsoid& e, double g0, double g1, dou
   return 4 * area;
 }
 
-McEllipsoidResult mc_ellipsoid_cpu(const McEllipsoidOptions& o, const McProgress& progress,
-                                   const std::atomic<bool>* cancel) {
+EllipsoidTally::EllipsoidTally(const McEllipsoidOptions& o) : o_(o) {
   for (auto [name, v] : {std::pair<const char*, double>{"a", o.shape.a}, {"b", o.shape.b}, {"c", o.shape.c}})
     require_in_range(name, v, 0.1, 1e4, "mm");
   McOptions walk = o.walk;
-  const bool directional = walk.light == McLight::directional;
+  directional_ = walk.light == McLight::directional;
   walk.radius_mm = std::max({o.shape.a, o.shape.b, o.shape.c});  // validate's distances only
   validate(walk);
   double shortest = INFINITY;  // the shortest half section: rings must stay on the near half
   for (double phi : {0.0, M_PI / 4, M_PI / 2})
     shortest = std::min(shortest, section_arc_length(o.shape, phi, M_PI));
-  if (!directional)
+  if (!directional_)
     for (double e : walk.ring_edges_mm) require_in_range("distance", e, 0.0, shortest, "mm");
   for (double s : o.sector_deg) require_in_range("sector", s, 0.0, 90.0, "deg");
   require_in_range("sector-width", o.sector_half_width_deg, 0.1, 45.0, "deg");
-  sss_mc_setup setup = mc_setup(walk);
-  setup.radius = 0;
-  setup.axis_a = o.shape.a;
-  setup.axis_b = o.shape.b;
-  setup.axis_c = o.shape.c;
+  setup_ = mc_setup(walk);
+  setup_.radius = 0;
+  setup_.axis_a = o.shape.a;
+  setup_.axis_b = o.shape.b;
+  setup_.axis_c = o.shape.c;
   // The rings: of arc length (pencil, mm) or of γ (directional, degrees, overlapping allowed).
-  std::vector<double> inner, outer;
-  if (directional) {
+  if (directional_) {
     for (double g : walk.ring_angles_deg) {
-      inner.push_back(std::max(0.0, g - 0.5 * walk.ring_width_deg));
-      outer.push_back(std::min(180.0, g + 0.5 * walk.ring_width_deg));
+      inner_.push_back(std::max(0.0, g - 0.5 * walk.ring_width_deg));
+      outer_.push_back(std::min(180.0, g + 0.5 * walk.ring_width_deg));
     }
   } else {
     const McRings rings = mc_rings(walk);
-    inner = rings.inner_mm;
-    outer = rings.outer_mm;
+    inner_ = rings.inner_mm;
+    outer_ = rings.outer_mm;
   }
-  const std::size_t nr = inner.size(), ns = o.sector_deg.size();
+  photons_.assign(walk.batches, 0);
+  reflected_.assign(walk.batches, 0.0);
+  patch_.assign(walk.batches, std::vector<double>(o.sector_deg.size() * inner_.size(), 0.0));
+}
+
+void EllipsoidTally::add(const sss_mc_photon& p, std::uint64_t id) {
+  const std::size_t b = id % std::uint64_t(o_.walk.batches), nr = inner_.size();
+  ++photons_[b];
+  reflected_[b] += p.exit_weight;
+  if (p.exit_distance < 0 || p.exit_weight == 0) return;
+  double s = 0, phi = 0;
+  if (directional_) {  // γ (degrees) and the folded azimuth of the exit's normal
+    const double nx = p.exit_x / (o_.shape.a * o_.shape.a), ny = p.exit_y / (o_.shape.b * o_.shape.b),
+                 nz = p.exit_z / (o_.shape.c * o_.shape.c);
+    s = std::atan2(std::hypot(nx, ny), nz) / kDegree;
+    phi = std::atan2(std::fabs(ny), std::fabs(nx));
+  } else {
+    ellipsoid_section_coordinates(o_.shape, p.exit_x, p.exit_y, p.exit_z, &s, &phi);
+  }
+  for (std::size_t k = 0; k < o_.sector_deg.size(); ++k) {
+    if (std::fabs(phi / kDegree - o_.sector_deg[k]) > o_.sector_half_width_deg) continue;
+    for (std::size_t r = 0; r < nr; ++r)
+      if (s >= inner_[r] && (s < outer_[r] || ((directional_ || r + 1 == nr) && s == outer_[r])))
+        patch_[b][k * nr + r] += p.exit_weight;
+  }
+}
+
+void EllipsoidTally::merge(const EllipsoidTally& t) {
+  for (std::size_t b = 0; b < photons_.size(); ++b) {
+    photons_[b] += t.photons_[b];
+    reflected_[b] += t.reflected_[b];
+    for (std::size_t k = 0; k < patch_[b].size(); ++k) patch_[b][k] += t.patch_[b][k];
+  }
+}
+
+McEllipsoidResult EllipsoidTally::result() const {
+  const std::size_t nr = inner_.size(), ns = o_.sector_deg.size();
+  McEllipsoidResult out;
+  out.ring_inner_mm = inner_;
+  out.ring_outer_mm = outer_;
+  for (std::size_t r = 0; r < nr; ++r)
+    out.ring_centre_mm.push_back(directional_ ? o_.walk.ring_angles_deg[r] : 0.5 * (inner_[r] + outer_[r]));
+  // Pencil: each photon carries T0 of the unit incident power; directional: πab/N of the
+  // power on the projected ellipse per unit irradiance.
+  const double t0 = directional_ ? M_PI * o_.shape.a * o_.shape.b : entry_transmittance(o_.walk.eta);
+  out.exitance.assign(ns, {});
+  for (std::size_t k = 0; k < ns; ++k) {
+    const double p0 = std::max(0.0, o_.sector_deg[k] - o_.sector_half_width_deg) * kDegree;
+    const double p1 = std::min(90.0, o_.sector_deg[k] + o_.sector_half_width_deg) * kDegree;
+    for (std::size_t r = 0; r < nr; ++r) {
+      const double area =
+          directional_ ? ellipsoid_normal_patch_area(o_.shape, inner_[r] * kDegree, outer_[r] * kDegree, p0, p1)
+                       : ellipsoid_patch_area(o_.shape, inner_[r], outer_[r], p0, p1);
+      std::vector<double> sums(o_.walk.batches);
+      for (int b = 0; b < o_.walk.batches; ++b) sums[b] = patch_[b][k * nr + r];
+      out.exitance[k].push_back(batch_estimate(photons_, sums, t0 / area));
+    }
+  }
+  out.reflected = batch_estimate(photons_, reflected_, directional_ ? 1.0 : t0);
+  for (std::uint64_t n : photons_) out.photons += n;
+  return out;
+}
+
+McEllipsoidResult mc_ellipsoid_cpu(const McEllipsoidOptions& o, const McProgress& progress,
+                                   const std::atomic<bool>* cancel) {
+  EllipsoidTally total(o);
+  const sss_mc_setup setup = total.setup();
+  const McOptions& walk = o.walk;
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   constexpr std::uint64_t kChunk = 4096;
   std::atomic<std::uint64_t> next{0}, done{0};
   std::mutex mutex;
-  std::map<std::uint64_t, Tally> finished;
+  std::map<std::uint64_t, EllipsoidTally> finished;  // chunks merged in photon order
   std::uint64_t next_merge = 0;
-  Tally total;
-  total.resize(walk.batches, ns * nr);
   auto work = [&] {
     for (;;) {
       if (cancel && cancel->load(std::memory_order_relaxed)) break;
       const std::uint64_t begin = next.fetch_add(kChunk);
       if (begin >= walk.photons) break;
       const std::uint64_t end = std::min(walk.photons, begin + kChunk);
-      Tally chunk;
-      chunk.resize(walk.batches, ns * nr);
+      EllipsoidTally chunk = total.empty_copy();
       for (std::uint64_t i = begin; i < end; ++i) {
         const std::uint64_t id = walk.first_photon + i;
-        const sss_mc_photon p = sss_mc_trace(&setup, id);
-        const std::size_t b = id % std::uint64_t(walk.batches);
-        ++chunk.photons[b];
-        chunk.reflected[b] += p.exit_weight;
-        if (p.exit_distance < 0 || p.exit_weight == 0) continue;
-        double s = 0, phi = 0;
-        if (directional) {  // γ (degrees) and the folded azimuth of the exit's normal
-          const double nx = p.exit_x / (o.shape.a * o.shape.a), ny = p.exit_y / (o.shape.b * o.shape.b),
-                       nz = p.exit_z / (o.shape.c * o.shape.c);
-          s = std::atan2(std::hypot(nx, ny), nz) / kDegree;
-          phi = std::atan2(std::fabs(ny), std::fabs(nx));
-        } else {
-          ellipsoid_section_coordinates(o.shape, p.exit_x, p.exit_y, p.exit_z, &s, &phi);
-        }
-        for (std::size_t k = 0; k < ns; ++k) {
-          if (std::fabs(phi / kDegree - o.sector_deg[k]) > o.sector_half_width_deg) continue;
-          for (std::size_t r = 0; r < nr; ++r)
-            if (s >= inner[r] && (s < outer[r] || ((directional || r + 1 == nr) && s == outer[r])))
-              chunk.patch[b][k * nr + r] += p.exit_weight;
-        }
+        chunk.add(sss_mc_trace(&setup, id), id);
       }
       const std::uint64_t now = done.fetch_add(end - begin) + (end - begin);
       std::lock_guard<std::mutex> lock(mutex);
@@ -247,31 +273,7 @@ McEllipsoidResult mc_ellipsoid_cpu(const McEllipsoidOptions& o, const McProgress
   work();
   for (std::thread& t : pool) t.join();
   if (cancel && cancel->load()) throw Cancelled();
-
-  McEllipsoidResult out;
-  out.ring_inner_mm = inner;
-  out.ring_outer_mm = outer;
-  for (std::size_t r = 0; r < nr; ++r)
-    out.ring_centre_mm.push_back(directional ? walk.ring_angles_deg[r] : 0.5 * (inner[r] + outer[r]));
-  // Pencil: each photon carries T0 of the unit incident power; directional: πab/N of the
-  // power on the projected ellipse per unit irradiance.
-  const double t0 = directional ? M_PI * o.shape.a * o.shape.b : entry_transmittance(walk.eta);
-  out.exitance.assign(ns, {});
-  for (std::size_t k = 0; k < ns; ++k) {
-    const double p0 = std::max(0.0, o.sector_deg[k] - o.sector_half_width_deg) * kDegree;
-    const double p1 = std::min(90.0, o.sector_deg[k] + o.sector_half_width_deg) * kDegree;
-    for (std::size_t r = 0; r < nr; ++r) {
-      const double area =
-          directional ? ellipsoid_normal_patch_area(o.shape, inner[r] * kDegree, outer[r] * kDegree, p0, p1)
-                      : ellipsoid_patch_area(o.shape, inner[r], outer[r], p0, p1);
-      std::vector<double> sums(walk.batches);
-      for (int b = 0; b < walk.batches; ++b) sums[b] = total.patch[b][k * nr + r];
-      out.exitance[k].push_back(batch_estimate(total.photons, sums, t0 / area));
-    }
-  }
-  out.reflected = batch_estimate(total.photons, total.reflected, directional ? 1.0 : t0);
-  for (std::uint64_t n : total.photons) out.photons += n;
-  return out;
+  return total.result();
 }
 
 EllipsoidRules ellipsoid_rules(const McEllipsoidOptions& o, const SphereModel& model) {

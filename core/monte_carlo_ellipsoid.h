@@ -12,6 +12,7 @@
 // Gauss–Legendre over its (t, φ) parametrisation) and unit incident power.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <vector>
@@ -86,6 +87,33 @@ struct EllipsoidRules {
   std::vector<std::vector<double>> mean, directional;  // [sector][ring]
 };
 EllipsoidRules ellipsoid_rules(const McEllipsoidOptions& options, const SphereModel& model);
+
+// The tally of photons from the walk (either backend), in photon order; the constructor
+// validates as mc_ellipsoid_cpu does and makes the walk's setup.
+class EllipsoidTally {
+ public:
+  explicit EllipsoidTally(const McEllipsoidOptions& options);
+  const sss_mc_setup& setup() const { return setup_; }
+  EllipsoidTally empty_copy() const {  // the same rings, nothing tallied
+    EllipsoidTally t = *this;
+    std::fill(t.photons_.begin(), t.photons_.end(), 0);
+    std::fill(t.reflected_.begin(), t.reflected_.end(), 0.0);
+    for (auto& b : t.patch_) std::fill(b.begin(), b.end(), 0.0);
+    return t;
+  }
+  void add(const sss_mc_photon& photon, std::uint64_t index);
+  void merge(const EllipsoidTally& other);
+  McEllipsoidResult result() const;
+
+ private:
+  McEllipsoidOptions o_;
+  bool directional_ = false;
+  sss_mc_setup setup_{};
+  std::vector<double> inner_, outer_;
+  std::vector<std::uint64_t> photons_;
+  std::vector<double> reflected_;
+  std::vector<std::vector<double>> patch_;  // [batch][sector · rings + ring]
+};
 
 // Throws ParameterError (the walk's options; semi-axes in [0.1, 1e4] mm; sectors within
 // [0, 90]; ring edges increasing in [0, the shortest half section]).

@@ -46,20 +46,28 @@ std::string OpenClMonteCarlo::describe() const { return "opencl: " + impl_->name
 McTally OpenClMonteCarlo::run(const McOptions& o, const McProgress& progress,
                               const std::atomic<bool>* cancel) {
   validate(o);
-  if (cancel && cancel->load()) throw Cancelled();
-  const sss_mc_setup setup = mc_setup(o);
   const McRings rings = mc_rings(o);
-  constexpr std::size_t kDoubles = SSS_MC_PHOTON_DOUBLES;
   McTally tally;
   tally.resize(o.batches, rings.inner_mm.size());
+  trace(mc_setup(o), o.first_photon, o.photons,
+        [&](const sss_mc_photon& p, std::uint64_t id) { tally.add(p, id, rings); }, progress, cancel);
+  return tally;
+}
+
+void OpenClMonteCarlo::trace(const sss_mc_setup& setup, std::uint64_t first_photon,
+                             std::uint64_t photons,
+                             const std::function<void(const sss_mc_photon&, std::uint64_t)>& each,
+                             const McProgress& progress, const std::atomic<bool>* cancel) {
+  if (cancel && cancel->load()) throw Cancelled();
+  constexpr std::size_t kDoubles = SSS_MC_PHOTON_DOUBLES;
   std::uint64_t done = 0;
   bool cancelled = false;
   std::exception_ptr thrown;  // from `progress`
   std::string failure;
   OpenClWorker& worker = OpenClWorker::instance();
   PayloadWriter request;
-  request.put(std::int32_t(impl_->index)).put(setup).put(o.first_photon).put(o.photons);
-  // The worker launches, the photons come back launch by launch and are tallied here in
+  request.put(std::int32_t(impl_->index)).put(setup).put(first_photon).put(photons);
+  // The worker launches, the photons come back launch by launch and are handed on in
   // photon order whatever the launch sizes: the same tally for the same photons.
   const bool exchanged = worker.exchange(
       WorkerMessage::mc_run, request.bytes(), nullptr,
@@ -69,23 +77,23 @@ McTally OpenClMonteCarlo::run(const McOptions& o, const McProgress& progress,
         const std::uint64_t first = in.get<std::uint64_t>();
         const std::uint32_t count = in.get<std::uint32_t>();
         std::size_t size = 0;
-        const char* photons = in.rest(&size);
-        if (!in.ok() || first != o.first_photon + done || count > o.photons - done ||
+        const char* data = in.rest(&size);
+        if (!in.ok() || first != first_photon + done || count > photons - done ||
             size != kDoubles * count * sizeof(double))
           return WorkerReply::malformed;
         for (std::uint32_t i = 0; i < count; ++i) {
           double v[kDoubles];
-          std::memcpy(v, photons + i * sizeof v, sizeof v);
+          std::memcpy(v, data + i * sizeof v, sizeof v);
           const sss_mc_photon p{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]};
-          tally.add(p, first + i, rings);
+          each(p, first + i);
         }
         done += count;
         try {
-          if (progress) progress(done, o.photons);
+          if (progress) progress(done, photons);
         } catch (...) {  // stopped, then rethrown: the worker stays usable
           thrown = std::current_exception();
         }
-        if (done == o.photons) return WorkerReply::done;
+        if (done == photons) return WorkerReply::done;
         cancelled = thrown || (cancel && cancel->load());
         worker.send(cancelled ? WorkerMessage::mc_stop : WorkerMessage::mc_continue, {}, &failure);
         return cancelled ? WorkerReply::done : WorkerReply::more;
@@ -94,7 +102,6 @@ McTally OpenClMonteCarlo::run(const McOptions& o, const McProgress& progress,
   if (thrown) std::rethrow_exception(thrown);
   if (!exchanged) throw std::runtime_error(failure);
   if (cancelled) throw Cancelled();
-  return tally;
 }
 
 }  // namespace sss

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -20,6 +22,11 @@ class OpenClMonteCarlo {
   std::string describe() const;
   McTally run(const McOptions& options, const McProgress& progress = {},
               const std::atomic<bool>* cancel = nullptr);
+  // The walk of `setup` for photons [first, first + count) on the device, each handed to
+  // `each` in photon order (the tally of any shape: the ellipsoid's, issue #23).
+  void trace(const sss_mc_setup& setup, std::uint64_t first, std::uint64_t count,
+             const std::function<void(const sss_mc_photon&, std::uint64_t)>& each,
+             const McProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
  private:
   OpenClMonteCarlo() = default;

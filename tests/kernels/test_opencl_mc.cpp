@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "monte_carlo_ellipsoid.h"
 #include "opencl_mc.h"
 
 using namespace sss;
@@ -66,5 +67,42 @@ TEST_CASE("OpenCL Monte Carlo under a distant light agrees with the CPU for the 
     o.ring_width_deg = 40;  // overlapping rings
     INFO("directional, g " << g);
     check_same_photons(*device, o);
+  }
+}
+
+TEST_CASE("OpenCL ellipsoid walk: the same photons as the CPU's", "[opencl][mc][ellipsoid]") {
+  std::string why;
+  auto device = OpenClMonteCarlo::create(-1, &why);
+  INFO(why);
+  REQUIRE(device);
+  for (const McLight light : {McLight::pencil, McLight::directional}) {
+    McEllipsoidOptions o;
+    o.walk.photons = 20000;
+    o.walk.light = light;
+    o.shape = {20, 10, 7};
+    if (light == McLight::pencil) {
+      for (int i = 0; i <= 6; ++i) o.walk.ring_edges_mm.push_back(1.5 * i);
+    } else {
+      o.walk.ring_angles_deg = {10, 50, 90, 120};
+      o.walk.ring_width_deg = 10;
+      o.sector_deg = {0, 90};
+    }
+    EllipsoidTally tally(o);
+    const sss_mc_setup setup = tally.setup();
+    std::size_t moved = 0;
+    device->trace(setup, 0, o.walk.photons, [&](const sss_mc_photon& p, std::uint64_t id) {
+      tally.add(p, id);
+      const sss_mc_photon c = sss_mc_trace(&setup, id);
+      moved += std::fabs(c.exit_weight - p.exit_weight) > 1e-12 || std::fabs(c.exit_x - p.exit_x) > 1e-9 ||
+               std::fabs(c.exit_y - p.exit_y) > 1e-9 || std::fabs(c.exit_z - p.exit_z) > 1e-9;
+    });
+    INFO((light == McLight::pencil ? "pencil" : "distant light") << ": " << moved << " photons differ");
+    // A rounding difference can move a rare photon across a branch (as for the sphere).
+    CHECK(moved <= o.walk.photons / 1000);
+    const McEllipsoidResult gpu = tally.result(), cpu = mc_ellipsoid_cpu(o);
+    for (std::size_t k = 0; k < cpu.exitance.size(); ++k)
+      for (std::size_t r = 0; r < cpu.exitance[k].size(); ++r)
+        CHECK(std::fabs(cpu.exitance[k][r].value - gpu.exitance[k][r].value) <=
+              0.05 * cpu.exitance[k][r].standard_error);
   }
 }

@@ -12,6 +12,8 @@
 #include "command_tables.h"
 #include "lighting/distant_light.h"
 #include "monte_carlo_ellipsoid.h"
+#include "opencl_mc.h"
+#include "sphere_series.h"
 #include "parameter_error.h"
 
 namespace sss::cli {
@@ -34,6 +36,37 @@ Ellipsoid parse_ellipsoid(const std::string& spec) {
   return {v[0], v[1], v[2]};
 }
 
+// The walk on the chosen backend (--backend opencl: the kernel's photons tallied here in
+// photon order; a device that is missing or fails falls back to the CPU, saying why on the
+// log), and which ran it.
+McEllipsoidResult run_ellipsoid(const McEllipsoidOptions& o, const Arguments& a,
+                                const TableContext& context, std::string* ran_on) {
+  const std::string backend = a.text("backend").value_or("cpu");
+  if (backend != "cpu" && backend != "opencl")
+    throw UsageError("--backend: '" + backend + "' is not one of cpu, opencl");
+  *ran_on = "cpu";
+  if (backend == "opencl") {
+    std::string why;
+    auto device = OpenClMonteCarlo::create(int(a.integer("device").value_or(-1)), &why);
+    if (device) {
+      try {
+        EllipsoidTally tally(o);
+        device->trace(tally.setup(), o.walk.first_photon, o.walk.photons,
+                      [&](const sss_mc_photon& p, std::uint64_t id) { tally.add(p, id); },
+                      context.progress, context.cancel);
+        *ran_on = device->describe();
+        return tally.result();
+      } catch (const Cancelled&) {
+        throw;
+      } catch (const std::exception& e) {
+        why = std::string("OpenCL failed (") + e.what() + ")";
+      }
+    }
+    if (context.log) *context.log << "sss-explorer mc: " << why << "; running on the CPU\n";
+  }
+  return mc_ellipsoid_cpu(o, context.progress, context.cancel);
+}
+
 // Under the distant light from +z: rings of γ in the two principal sections, beside the
 // lit sphere at the curvature each rule gives at the ring's point (lit at its centre angle).
 CommandTable mc_ellipsoid_lit_table(const std::vector<std::string>& args, const Arguments& a,
@@ -54,7 +87,8 @@ CommandTable mc_ellipsoid_lit_table(const std::vector<std::string>& args, const 
   }
   o.walk.ring_width_deg = a.number("ring-width").value_or(4.0);
   const auto start = std::chrono::steady_clock::now();
-  const McEllipsoidResult r = mc_ellipsoid_cpu(o, context.progress, context.cancel);
+  std::string ran_on;
+  const McEllipsoidResult r = run_ellipsoid(o, a, context, &ran_on);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const EllipsoidRules rules = ellipsoid_rules(o, model);
   CommandTable t;
@@ -76,7 +110,7 @@ CommandTable mc_ellipsoid_lit_table(const std::vector<std::string>& args, const 
                  "kappa_across)/2; directional = kappa_section, along the light's gradient");
   char text[160];
   std::snprintf(text, sizeof text, "%.4g s, %.4g photons/s", seconds, double(walk.photons) / seconds);
-  t.add("timing", std::string("cpu: ") + text,
+  t.add("timing", ran_on + ": " + text,
         {{"seconds", seconds}, {"photons_per_second", double(walk.photons) / seconds}});
   constexpr bool kNanEmpty = true;
   t.add_numbers("angle_deg", r.ring_centre_mm);
@@ -104,8 +138,6 @@ CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Argu
   if (light != "pencil" && light != "directional")
     throw UsageError("--shape: --light pencil or directional");
   if (light == "directional") return mc_ellipsoid_lit_table(args, a, walk, model, context);
-  if (a.text("backend").value_or("cpu") != "cpu")
-    throw UsageError("--shape runs on the CPU only (--backend cpu)");
   if (model.single_scattering) throw UsageError("--single-scattering is not computed with --shape");
   McEllipsoidOptions o;
   o.shape = parse_ellipsoid(*a.text("shape"));
@@ -116,7 +148,8 @@ CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Argu
   if (*n < 1 || *n > 10000) throw ParameterError("samples", double(*n), "[1, 1e4]", "");
   for (long long i = 0; i <= *n; ++i) o.walk.ring_edges_mm.push_back(*d * double(i) / double(*n));
   const auto start = std::chrono::steady_clock::now();
-  const McEllipsoidResult r = mc_ellipsoid_cpu(o, context.progress, context.cancel);
+  std::string ran_on;
+  const McEllipsoidResult r = run_ellipsoid(o, a, context, &ran_on);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const EllipsoidRules rules = ellipsoid_rules(o, model);
@@ -148,7 +181,7 @@ CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Argu
   t.add("reflected", std::string("total diffuse reflectance = ") + text,
         {{"value", r.reflected.value}, {"stderr", r.reflected.standard_error}});
   std::snprintf(text, sizeof text, "%.4g s, %.4g photons/s", seconds, double(walk.photons) / seconds);
-  t.add("timing", std::string("cpu: ") + text,
+  t.add("timing", ran_on + ": " + text,
         {{"seconds", seconds}, {"photons_per_second", double(walk.photons) / seconds}});
   constexpr bool kNanEmpty = true;
   t.add_numbers("distance_mm", r.ring_centre_mm);
