@@ -17,7 +17,8 @@ bool ExplorerParams::operator==(const ExplorerParams& o) const {
          light_polar_deg == o.light_polar_deg && light_azimuth_deg == o.light_azimuth_deg &&
          log_terminator == o.log_terminator && environment == o.environment &&
          environment_rotation_deg == o.environment_rotation_deg && tone_map == o.tone_map &&
-         specular == o.specular && roughness == o.roughness;
+         specular == o.specular && roughness == o.roughness && ellipsoid == o.ellipsoid &&
+         axes_mm == o.axes_mm;
 }
 
 bool ExplorerParams::same_computation(const ExplorerParams& o) const {
@@ -42,6 +43,8 @@ bool ExplorerParams::same_physics(const ExplorerParams& o) const {
   a.renderer_overlays = o.renderer_overlays;
   a.right_half = o.right_half;
   a.environment = o.environment;  // the environment's part is recomputed on its own
+  a.ellipsoid = o.ellipsoid;      // and so is the shape's
+  a.axes_mm = o.axes_mm;
   return a.same_computation(o);
 }
 

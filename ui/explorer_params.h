@@ -53,6 +53,11 @@ struct ExplorerParams {
   // its turn about its +z, and how the sphere under it is shown: the tone map (0 Drago,
   // 1 ACES, 2 linear) and an optional GGX specular layer. Only the spec is computed; the
   // rest are uniforms.
+  // The shape (issue #23): the sphere of radius_mm, or an ellipsoid of these semi-axes seen
+  // along its C axis, shaded from the curvature-aware tables (left) and the planar ones
+  // (right), under the pencil beam at its pole or the distant light.
+  bool ellipsoid = false;
+  std::array<double, 3> axes_mm = {30, 10, 10};
   std::string environment = "rh01:grace";
   float environment_rotation_deg = 0.0f;
   int tone_map = 0;

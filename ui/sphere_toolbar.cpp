@@ -88,6 +88,24 @@ SphereToolbarResult draw_sphere_toolbar(ExplorerParams& p, double glow_fraction)
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("0 towards the top of the home view, 90 right");
   } else if (env) {
     draw_environment_controls(p);
+  }
+  if (!env) {  // the shape: the sphere, or an ellipsoid under the pencil beam or the light
+    ImGui::Checkbox("Ellipsoid", &p.ellipsoid);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("An ellipsoid seen along its C axis (issue #23): left the planar profile\n"
+                        "times the curvature correction at each point's directional curvature,\n"
+                        "right the planar profile alone, as an engine would shade it");
+    ImGui::BeginDisabled(!p.ellipsoid);
+    const char* names[3] = {"##A", "##B", "##C"};
+    const char* formats[3] = {"A %.1f mm", "B %.1f mm", "C %.1f mm"};
+    for (int k = 0; k < 3; ++k) {
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth((ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().ItemSpacing.x) /
+                              float(3 - k));
+      float v = float(p.axes_mm[k]);
+      if (ImGui::SliderFloat(names[k], &v, 2.0f, 60.0f, formats[k])) p.axes_mm[k] = v;
+    }
+    ImGui::EndDisabled();
   } else {
     ImGui::AlignTextToFramePadding();
     ImGui::TextDisabled("drag: orbit, wheel: zoom, double-click: default framing");

@@ -781,3 +781,28 @@ TEST_CASE("explorer: the environment computes once; turning it, tone and specula
   CHECK(t.app.shown()->environment.suns.empty());
   CHECK(t.app.shown()->environment.lmax == 2);
 }
+
+TEST_CASE("explorer: the ellipsoid view, its tables computed once per shape",
+          "[viewer][ui][ellipsoid]") {
+  Harness t;
+  t.app.params.ellipsoid = true;
+  t.app.params.axes_mm = {30, 10, 10};
+  const auto pencil = t.frames(3);
+  REQUIRE(t.app.shown());
+  REQUIRE(t.app.shown()->has_shape);
+  CHECK(t.app.shown()->shape_pencil.distances > 0);
+  CHECK(t.app.shown()->shape_lit.angles == 0);  // the light's only when asked for
+  t.app.params.sphere_source = ui::ExplorerParams::distant_light;
+  const auto lit = t.frames(3);
+  CHECK(t.app.shown()->shape_lit.angles > 0);
+  CHECK(mean_abs_difference(pencil, lit, t.w, 10, t.h - 250, 280, t.h - 10) > 1.0);
+  const std::uint64_t generation = t.app.requested_generation();
+  t.app.params.light_polar_deg = 40;  // a uniform
+  t.frames(2);
+  CHECK(t.app.requested_generation() == generation);
+  t.app.params.axes_mm = {20, 10, 10};  // a new shape: its tables again, the profiles kept
+  t.frames(3);
+  CHECK(t.app.requested_generation() == generation + 1);
+  CHECK(t.app.shown()->params.axes_mm[0] == 20);
+  CHECK(t.app.status().error.empty());
+}

@@ -405,7 +405,10 @@ void ExplorerApp::sphere_panel() {
   std::string right = ui::right_half_name(shown_ ? shown_->params : params);
   if (lit_shown() && shown_->params.right_half && !shown_->lit_right_half)
     right = "dipole (" + right + " pending)";
-  const std::string title = "Sphere: left exact, right " + right + "###Sphere";
+  const bool shape = params.ellipsoid && params.sphere_source != ui::ExplorerParams::environment_light;
+  const std::string title =
+      (shape ? std::string("Ellipsoid: left curvature-aware (directional rule), right planar (home view)")
+             : "Sphere: left exact, right " + right) + "###Sphere";
   ImGui::Begin(title.c_str(), nullptr,
                kFixedWindow | ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoScrollbar |
                    ImGuiWindowFlags_NoScrollWithMouse);
@@ -633,7 +636,14 @@ void ExplorerApp::render(int fb_width, int fb_height) {
     viewport(sphere_rect_, panel);
     sphere_.set_tone_map(environment_shown() ? static_cast<gl::ToneMap>(params.tone_map)
                                              : gl::ToneMap::drago);
-    if (environment_shown()) {
+    if (shown_->has_shape && params.ellipsoid && !environment_shown()) {
+      const double axes[3] = {shown_->params.axes_mm[0], shown_->params.axes_mm[1], shown_->params.axes_mm[2]};
+      if (lit_shown() && shown_->shape_lit.angles > 0)
+        sphere_.draw_ellipsoid_lit(v[0], v[1], v[2], v[3], params.exposure, axes, shown_->shape_lit,
+                                   light_direction());
+      else if (!lit_shown() && shown_->shape_pencil.distances > 0)
+        sphere_.draw_ellipsoid(v[0], v[1], v[2], v[3], params.exposure, axes, shown_->shape_pencil);
+    } else if (environment_shown()) {
       gl::Specular layer;
       layer.on = params.specular;
       layer.roughness = params.roughness;

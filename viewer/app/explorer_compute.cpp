@@ -10,6 +10,7 @@
 
 #include "environment_file.h"
 #include "lighting/band_factors.h"
+#include "monte_carlo_ellipsoid.h"
 #include "materials.h"
 #include "opencl_series.h"
 #include "parameter_error.h"
@@ -79,6 +80,27 @@ void lit_series(bool rgb, const SphereModel& model, ComputeResult& r) {
     r.terminator.push_back(std::move(dipole));
     r.terminator.push_back(std::move(local));
     r.terminator_ratio.push_back(std::move(ratio));
+  }
+}
+
+// The ellipsoid's tables: the planar profile and the curvature correction to the pencil
+// beam's shortest half section (at most 30 mm), and with the light the lit sphere over
+// (γ, κ) to the largest normal curvature anywhere on it; the model single scattering aside.
+void shape_view(const std::vector<Medium>& media, const ui::ExplorerParams& p, bool lit,
+                ComputeResult& r) {
+  std::vector<Medium> rgb = media;
+  while (rgb.size() < 3) rgb.push_back(rgb[0]);
+  SphereModel model = p.model;
+  model.single_scattering = false;
+  const Ellipsoid e{p.axes_mm[0], p.axes_mm[1], p.axes_mm[2]};
+  double shortest = INFINITY;
+  for (double phi : {0.0, M_PI / 4, M_PI / 2}) shortest = std::min(shortest, section_arc_length(e, phi, M_PI / 2));
+  r.shape_pencil = make_shape_pencil_table(rgb, model, std::min(shortest, 30.0),
+                                           1.02 * std::max(e.kappa1(), e.kappa2()));
+  if (lit) {
+    const double kappa_max = 1.02 * std::max({e.a / (e.b * e.b), e.a / (e.c * e.c), e.b / (e.a * e.a),
+                                              e.b / (e.c * e.c), e.c / (e.a * e.a), e.c / (e.b * e.b)});
+    r.shape_lit = make_shape_lit_table(rgb, model, kappa_max);
   }
 }
 
@@ -278,6 +300,17 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
       r.has_lit = true;
       lit_series(p.rgb, p.model, r);
       lit_ms = since_ms(lit_start);
+    }
+    if (p.ellipsoid && r.has_sphere && !request.environment) {
+      const ui::ExplorerParams* kp = kept ? &kept->params : nullptr;
+      if (kept && kept->has_shape && kp->ellipsoid && kp->axes_mm == p.axes_mm &&
+          (kept->shape_lit.angles > 0 || !request.lit)) {
+        r.shape_pencil = kept->shape_pencil;
+        r.shape_lit = kept->shape_lit;
+      } else {
+        shape_view(media, p, request.lit, r);
+      }
+      r.has_shape = true;
     }
     double env_ms = 0;
     if (request.environment && r.has_sphere) {

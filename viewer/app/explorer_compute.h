@@ -15,6 +15,7 @@
 
 #include "app/renderer_overlays.h"
 #include "explorer_params.h"
+#include "shape_table.h"
 #include "sphere_table.h"
 
 namespace sss {
@@ -53,6 +54,10 @@ struct ComputeResult {
   std::vector<ui::PlotSeries> terminator, terminator_ratio;
   // When the request asked for the environment (finite radius only): the shading the sphere
   // renderer draws and the plot of β_l(R0)/β_l(∞) per channel, exact and dipole.
+  // params.ellipsoid (finite radius, not the environment): the tables its renderer reads.
+  bool has_shape = false;
+  ShapePencilTable shape_pencil;
+  ShapeLitTable shape_lit;
   bool has_environment = false;
   EnvironmentShading environment;
   std::vector<ui::PlotSeries> bands;

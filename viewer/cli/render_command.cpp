@@ -31,7 +31,7 @@ SYNOPSIS
                             [--exposure EV] [--light THETA] [--backend cpu|opencl]
                             [--precision double|float] [--device N]
                             [--source point|beam] [--boundary extrapolated|robin]
-                            [--env SPEC [--env-rotation DEG]]
+                            [--env SPEC [--env-rotation DEG]] [--shape ellipsoid:A,B,C]
 
 DESCRIPTION
     Runs the explorer's own panels and renderers offscreen through OSMesa for a few
@@ -207,7 +207,7 @@ const std::vector<std::string> kSceneOptions = {"material", "sigma-s",   "sigma-
 int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded("screenshot", err, [&] {
     std::vector<std::string> options = kSceneOptions;
-    options.insert(options.end(), {"source", "boundary", "env", "env-rotation", "sh-order"});
+    options.insert(options.end(), {"source", "boundary", "env", "env-rotation", "sh-order", "shape"});
     const Arguments a(args, options, {"help"});
     if (a.has("help")) {
       out << kScreenshotHelp;
@@ -236,6 +236,12 @@ int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std:
       p.sphere_source = ui::ExplorerParams::distant_light;
       p.light_polar_deg = static_cast<float>(*sc.light_polar_deg);
       p.light_azimuth_deg = 0;  // towards the top of the (home) view
+    }
+    if (a.has("shape")) {
+      if (a.has("env")) throw UsageError("give --shape or --env, not both");
+      const Ellipsoid e = parse_ellipsoid(*a.text("shape"));
+      p.ellipsoid = true;
+      p.axes_mm = {e.a, e.b, e.c};
     }
     if (a.has("env")) {
       if (sc.light_polar_deg) throw UsageError("give --light or --env, not both");
