@@ -8,13 +8,16 @@
 # where the simulation's relative standard error is below 5 %.
 #   bench/ellipsoid_scoreboard.sh [BINARY] [PHOTONS] [README]
 # Prints a markdown table (mean / worst |rule/MC - 1| in percent over the rings of all three
-# sectors); with README, writes it between <!-- ellipsoid-scoreboard:begin/end -->.
+# sectors; under the pencil also the first-order rule (c), the paper's model's first-order
+# curvature correction on the planar column); with README, writes it between <!-- ellipsoid-scoreboard:begin/end -->.
 # LIGHT=directional: the distant light from +z instead, rings of gamma 4 deg wide every 5 deg
 # to 120 deg in the two principal sections, the rules lit at each ring's point's curvature;
 # markers <!-- ellipsoid-scoreboard-lit:begin/end -->.
 set -euo pipefail
 bin=${1:-build/bin/sss-explorer} photons=${2:-1000000} readme=${3:-}
 light=${LIGHT:-pencil}
+nrules=4
+[ "$light" = directional ] && nrules=3
 lit_row() {  # mean/worst per rule over both sections' rings
   "$bin" mc --sigma-s "$ss" --sigma-a "$sa" --eta "$eta" --photons "$photons" \
       --shape "ellipsoid:$shape" --light directional --angles "$(seq -s, 0 5 120)" --ring-width 4 \
@@ -35,8 +38,13 @@ lit_row() {  # mean/worst per rule over both sections' rings
       END { printf "%d", n; for (k = 1; k <= 3; k++) printf " %.1f %.1f", 100 * s[k] / n, 100 * w[k] }'
 }
 table() {
-echo "| shape A,B,C (mm) | kappa1, kappa2 (1/mm) | medium | rings | planar | mean curvature | directional |"
-echo "|---|---|---|---:|---:|---:|---:|"
+if [ "$light" = directional ]; then
+  echo "| shape A,B,C (mm) | kappa1, kappa2 (1/mm) | medium | rings | planar | mean curvature | directional |"
+  echo "|---|---|---|---:|---:|---:|---:|"
+else
+  echo "| shape A,B,C (mm) | kappa1, kappa2 (1/mm) | medium | rings | planar | mean curvature | directional | first order |"
+  echo "|---|---|---|---:|---:|---:|---:|---:|"
+fi
 declare -A sum worst; cases=0
 media=("paper 1 0.01 1.3" "Skin1-r 0.74 0.032 1.3" "Marble-r 2.19 0.0021 1.5")
 for shape in 10,10,10 20,10,10 30,10,10 30,20,10 15,5,5 60,20,20; do
@@ -61,15 +69,18 @@ for shape in 10,10,10 20,10,10 30,10,10 30,20,10 15,5,5 60,20,20; do
             if (!(m > 0) || e / m >= 0.05) continue
             n++
             v[1] = $(col["planar"]); v[2] = $(col["mean"]); v[3] = $(col["directional_" phis[p]])
-            for (k = 1; k <= 3; k++) { q = v[k] / m; d = q > 1 ? q - 1 : 1 - q; s[k] += d; if (d > w[k]) w[k] = d }
+            v[4] = $(col["first_order_" phis[p]])
+            for (k = 1; k <= 4; k++) { q = v[k] / m; d = q > 1 ? q - 1 : 1 - q; s[k] += d; if (d > w[k]) w[k] = d }
           }
         }
-        END { printf "%d", n; for (k = 1; k <= 3; k++) printf " %.1f %.1f", 100 * s[k] / n, 100 * w[k] }')
+        END { printf "%d", n; for (k = 1; k <= 4; k++) printf " %.1f %.1f", 100 * s[k] / n, 100 * w[k] }')
     fi
-    read -r rings e1 w1 e2 w2 e3 w3 <<<"$row"
-    echo "| $shape | $k | $name | $rings | $e1 / $w1 | $e2 / $w2 | $e3 / $w3 |"
+    read -r rings e1 w1 e2 w2 e3 w3 e4 w4 <<<"$row"
+    line="| $shape | $k | $name | $rings | $e1 / $w1 | $e2 / $w2 | $e3 / $w3 |"
+    [ "$light" = directional ] || line+=" $e4 / $w4 |"
+    echo "$line"
     cases=$((cases + 1))
-    for j in 1 2 3; do
+    for j in $(seq 1 "$nrules"); do
       eval "e=\$e$j w=\$w$j"
       sum[$j]=$(awk -v a="${sum[$j]:-0}" -v b="$e" 'BEGIN {print a + b}')
       worst[$j]=$(awk -v a="${worst[$j]:-0}" -v b="$w" 'BEGIN {print (b > a) ? b : a}')
@@ -77,7 +88,7 @@ for shape in 10,10,10 20,10,10 30,10,10 30,20,10 15,5,5 60,20,20; do
   done
 done
 row="| **all $cases cases** | | | |"
-for j in 1 2 3; do
+for j in $(seq 1 "$nrules"); do
   row+=" **$(awk -v a="${sum[$j]}" -v n=$cases 'BEGIN {printf "%.1f", a / n}') / ${worst[$j]}** |"
 done
 echo "$row"

@@ -33,6 +33,7 @@ add_library(sss_core STATIC
   sphere/planar_models.cpp
   sphere/single_scattering.cpp
   sphere/curvature_correction.cpp
+  sphere/first_order_curvature.cpp
   optics/fresnel.cpp
   renderer/photon_beam_diffusion.cpp
   renderer/normalized_diffusion.cpp

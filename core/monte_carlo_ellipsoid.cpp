@@ -8,6 +8,7 @@
 
 #include "lighting/distant_light.h"
 #include "numerics/quadrature.h"
+#include "sphere/first_order_curvature.h"
 #include "parameter_error.h"
 #include "sphere_series.h"  // Cancelled
 
@@ -294,6 +295,19 @@ EllipsoidRules ellipsoid_rules(const McEllipsoidOptions& o, const SphereModel& m
       r.mean[k] = mean;
       r.directional[k] = rule(1 / o.shape.kappa(o.sector_deg[k] * kDegree));
     }
+    // Rule (c): the first-order correction at the ring centres (s > 0).
+    std::vector<double> centres;
+    for (std::size_t i = 0; i + 1 < o.walk.ring_edges_mm.size(); ++i)
+      centres.push_back(std::max(1e-3, 0.5 * (o.walk.ring_edges_mm[i] + o.walk.ring_edges_mm[i + 1])));
+    const Medium medium{o.walk.sigma_s_per_mm, o.walk.sigma_a_per_mm, o.walk.eta, o.walk.g};
+    const FirstOrderCurvature fo = first_order_curvature(medium, centres);
+    const double h = 0.5 * (o.shape.kappa1() + o.shape.kappa2()), delta = 0.5 * (o.shape.kappa1() - o.shape.kappa2());
+    r.first_order.assign(ns, {});
+    for (std::size_t k = 0; k < ns; ++k)
+      for (std::size_t i = 0; i < centres.size(); ++i)
+        r.first_order[k].push_back(
+            r.planar[i] * (1 + (h * fo.mean[i] + delta * std::cos(2 * o.sector_deg[k] * kDegree) * fo.deviator[i]) /
+                                   fo.plane[i]));
     return r;
   }
   const Medium medium{o.walk.sigma_s_per_mm, o.walk.sigma_a_per_mm, o.walk.eta, o.walk.g};

@@ -82,9 +82,12 @@ struct McEllipsoidResult {
 //                κ_section)
 // Pencil: ring-averaged as the sphere Monte Carlo's columns are (diffusion_rings); light:
 // lit at the ring's centre angle.
+//   first_order  (pencil only) the planar column times the first-order curvature correction
+//                1 + (H A(s) + Δ cos 2φ B(s))/J0(s) of the paper's model
+//                (sphere/first_order_curvature.h), at the ring's centre
 struct EllipsoidRules {
   std::vector<double> planar;                     // [ring]
-  std::vector<std::vector<double>> mean, directional;  // [sector][ring]
+  std::vector<std::vector<double>> mean, directional, first_order;  // [sector][ring]
 };
 EllipsoidRules ellipsoid_rules(const McEllipsoidOptions& options, const SphereModel& model);
 

@@ -175,7 +175,8 @@ CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Argu
                  "about 0 (x, kappa1), 45 and 90 (y, kappa2); per unit area and unit incident power");
   t.add("rules", "rules: planar = the model on the half-space; mean = on the sphere of radius 1/H; "
                  "directional_<phi> = on the sphere of radius 1/kappa(phi), kappa(phi) = kappa1 cos^2 "
-                 "phi + kappa2 sin^2 phi (Euler)");
+                 "phi + kappa2 sin^2 phi (Euler); first_order_<phi> = planar x (1 + (H A(s) + Delta "
+                 "cos 2phi B(s))/J0(s)), the paper's model to first order in curvature");
   char text[160];
   std::snprintf(text, sizeof text, "%.6g +- %.2g", r.reflected.value, r.reflected.standard_error);
   t.add("reflected", std::string("total diffuse reflectance = ") + text,
@@ -197,6 +198,7 @@ CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Argu
     t.add_numbers("mc_" + phi, mc);
     t.add_numbers("mc_stderr_" + phi, se);
     t.add_numbers("directional_" + phi, rules.directional[k], kNanEmpty);
+    t.add_numbers("first_order_" + phi, rules.first_order[k], kNanEmpty);
   }
   return t;
 }

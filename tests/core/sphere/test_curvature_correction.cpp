@@ -4,6 +4,7 @@
 
 #include "materials.h"
 #include "sphere/curvature_correction.h"
+#include "sphere/first_order_curvature.h"
 #include "sphere_profile.h"
 
 using namespace sss;
@@ -46,4 +47,29 @@ TEST_CASE("Curvature table: C = 1 at kappa = 0, the sphere over the plane elsewh
   CHECK(t.undefined > 0);
   spec.max_curvature_per_mm = 10;
   CHECK_THROWS_WITH(curvature_table(rgb, spec), Catch::Contains("max-curvature = 10"));
+}
+
+TEST_CASE("First order in curvature: the mean part is the sphere series' 1/R0 term",
+          "[curvature][first-order]") {
+  // Two independent routes to dJ/dH at H = 0: the perturbation of the planar dipole under a
+  // displaced boundary (a real-space Poisson integral), and the exact sphere series at
+  // R0 = 2000 and 4000 mm, Richardson-extrapolated ((J − J0) R0 = A + O(1/R0)).
+  for (const Medium m : {Medium{1, 0.01, 1.3}, Medium{0.74, 0.032, 1.3}}) {
+    const std::vector<double> s = {0.5, 2, 6};
+    const FirstOrderCurvature fo = first_order_curvature(m, s);
+    const Profile plane = sphere_profile(m, INFINITY, s);
+    const Profile near = sphere_profile(m, 2000, s), far = sphere_profile(m, 4000, s);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const double a = 2 * (far.exact[i] - plane.exact[i]) * 4000 - (near.exact[i] - plane.exact[i]) * 2000;
+      INFO("sigma_s' " << m.sigma_s_per_mm << " s = " << s[i] << ": " << fo.mean[i] << " against " << a);
+      CHECK(fo.plane[i] == Approx(plane.exact[i]).epsilon(1e-12));  // the planar dipole itself
+      // The series' rounding at R0 = 4000 mm (~1e-13 of J0, times R0) and the O(1/R0²) left
+      // after Richardson (~(A/R0)² R0/J0): 1e-4 of A.
+      CHECK(fo.mean[i] == Approx(a).epsilon(1e-4));
+    }
+    // B is the same Poisson integral with the weight cos 2φ' (no second reference here: A's
+    // agreement checks the kernel and the quadrature both share). B ≠ A in general: the
+    // directional rule (B = A) is not the first-order solution.
+    for (std::size_t i = 0; i < s.size(); ++i) CHECK(std::isfinite(fo.deviator[i]));
+  }
 }
