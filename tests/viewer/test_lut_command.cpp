@@ -368,3 +368,26 @@ TEST_CASE("lut --sh writes the band factors as CSV and JSON, and refuses what do
   CHECK(order.status == 2);
   CHECK_THAT(order.err, Catch::Contains("sh = 65 is outside the valid range [0, 64] (--sh)"));
 }
+
+TEST_CASE("curvature-table: CSV rows, the JSON's rules and first order, bad input refused",
+          "[cli][curvature]") {
+  const std::string path = output_path("curvature.csv");
+  const Run r = run_cli({"curvature-table", "--sigma-s", "1", "--sigma-a", "0.01", "--distances", "4",
+                         "--max-distance", "4", "--curvatures", "3", "--first-order", "--out", path});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Csv csv = parse_csv(slurp(path));
+  CHECK(csv.header == "kappa_per_mm,distance_mm,c0");
+  REQUIRE(csv.rows.size() == 12);
+  for (std::size_t i = 0; i < 4; ++i) CHECK(csv.rows[i][2] == "1");  // κ = 0: C = 1
+  const std::string json = slurp(lut_json_path(path));
+  for (const char* key : {"\"rules\": ", "\"directional\": ", "\"first_order\": ", "\"A_over_J0\": ",
+                          "\"B_over_J0\": "})
+    CHECK_THAT(json, Catch::Contains(key));
+  const Run png = run_cli({"curvature-table", "--material", "Skin1", "--out", output_path("curvature.png")});
+  CHECK(png.status == 2);
+  const Run big = run_cli({"curvature-table", "--material", "Skin1", "--max-curvature", "9",
+                           "--out", output_path("curvature2.csv")});
+  CHECK(big.status == 2);
+  CHECK_THAT(big.err, Catch::Contains("max-curvature = 9"));
+}

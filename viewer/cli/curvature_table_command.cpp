@@ -16,6 +16,7 @@
 #include "materials.h"
 #include "parameter_error.h"
 #include "sphere/curvature_correction.h"
+#include "sphere/first_order_curvature.h"
 #include "text_quoting.h"
 
 namespace sss::cli {
@@ -27,7 +28,7 @@ SYNOPSIS
     sss-explorer curvature-table (--material NAME | --sigma-s S --sigma-a A) [--eta E]
                      [--model paper|best | --source point|beam --boundary extrapolated|robin]
                      [--distances N --max-distance D] [--curvatures K --max-curvature KM]
-                     --out FILE.csv|FILE.exr
+                     [--first-order] --out FILE.csv|FILE.exr
 
 DESCRIPTION
     C(s, kappa) = R_sphere(s; R0 = 1/kappa) / R_plane(s): the factor by which curvature
@@ -38,6 +39,10 @@ DESCRIPTION
     from kappa1's principal direction):
       mean         kappa = (kappa1 + kappa2)/2
       directional  kappa(phi) = kappa1 cos^2 phi + kappa2 sin^2 phi (Euler)
+      first order  J = J0 (1 + (H A(s) + D cos 2phi B(s))/J0), H = (kappa1 + kappa2)/2,
+                   D = (kappa1 - kappa2)/2: the paper's model to first order in curvature
+                   (docs/first_order_curvature.md); with --first-order the JSON holds
+                   A/J0 and B/J0 per channel at the table's distances (seconds per channel)
     On ellipsoids the directional rule is the closer to photon transport (README,
     bench/ellipsoid_scoreboard.sh). Concave points (kappa < 0) are not covered: a cavity is
     another boundary-value problem. Cells beyond the antipode (s > pi/kappa) or where the
@@ -63,6 +68,7 @@ namespace {
 const std::vector<std::string> kOptions = {"material", "sigma-s", "sigma-a", "eta", "model",
                                            "source", "boundary", "distances", "max-distance",
                                            "curvatures", "max-curvature", "out"};
+const std::vector<std::string> kFlags = {"help", "first-order"};
 
 std::size_t count_option(const Arguments& a, const char* name, std::size_t fallback) {
   const auto v = a.integer(name);
@@ -144,7 +150,7 @@ CommandTable curvature_table_table(const std::vector<std::string>& args, const A
 
 int run_curvature_table(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded("curvature-table", err, [&] {
-    const Arguments a(args, kOptions, {"help"});
+    const Arguments a(args, kOptions, kFlags);
     if (a.has("help")) {
       out << kCurvatureTableHelp;
       return 0;
@@ -199,7 +205,24 @@ int run_curvature_table(const std::vector<std::string>& args, std::ostream& out,
       << ",\n  \"rules\": {\"mean\": \"kappa = (kappa1 + kappa2)/2\", \"directional\": \"kappa(phi) = "
          "kappa1 cos^2 phi + kappa2 sin^2 phi, phi from kappa1's principal direction to the exit\", "
          "\"concave\": \"kappa < 0 is not covered (a cavity): refused\"}"
-      << ",\n  \"undefined_cells\": " << t.undefined << ",\n  \"undefined_written_as\": 0"
+      << ",\n  \"undefined_cells\": " << t.undefined << ",\n  \"undefined_written_as\": 0";
+    if (a.has("first-order")) {  // rule (c): A/J0 and B/J0 of the paper's model per channel
+      j << ",\n  \"first_order\": {\"model\": \"point/extrapolated\", \"value\": \"J = J0 (1 + (H "
+           "A + D cos 2phi B)/J0), H = (kappa1 + kappa2)/2, D = (kappa1 - kappa2)/2\", \"distance_mm\": [";
+      for (std::size_t i = 0; i < t.distance_mm.size(); ++i) j << (i ? ", " : "") << format_number(t.distance_mm[i]);
+      j << "]";
+      for (std::size_t c = 0; c < nc; ++c) {
+        const FirstOrderCurvature fo = first_order_curvature(channels[c], t.distance_mm);
+        j << ", \"" << (nc == 3 ? std::string(1, "rgb"[c]) : "c0") << "\": {\"A_over_J0\": [";
+        for (std::size_t i = 0; i < fo.mean.size(); ++i) j << (i ? ", " : "") << format_number(fo.mean[i] / fo.plane[i]);
+        j << "], \"B_over_J0\": [";
+        for (std::size_t i = 0; i < fo.deviator.size(); ++i)
+          j << (i ? ", " : "") << format_number(fo.deviator[i] / fo.plane[i]);
+        j << "]}";
+      }
+      j << "}";
+    }
+    j
       << ",\n  \"compute_seconds\": " << format_number(seconds) << "\n}\n";
     j.close();
     if (!ok || !j) {
