@@ -28,6 +28,8 @@ add_library(sss_viewer STATIC
   headless/headless_render.cpp
   headless/plot_figure.cpp
   app/explorer_compute.cpp
+  app/session.cpp
+  app/view_commands.cpp
   app/renderer_overlays.cpp
   app/explorer_app.cpp
   app/figure_export.cpp

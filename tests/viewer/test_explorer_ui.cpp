@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "app/explorer_app.h"
+#include "app/view_commands.h"
 #include "tolerances.h"
 #include "cli/commands.h"
 #include "png_file.h"
@@ -805,4 +806,117 @@ TEST_CASE("explorer: the ellipsoid view, its tables computed once per shape",
   CHECK(t.app.requested_generation() == generation + 1);
   CHECK(t.app.shown()->params.axes_mm[0] == 20);
   CHECK(t.app.status().error.empty());
+}
+
+TEST_CASE("sessions: save, load, save gives the same JSON; a bad field keeps the view",
+          "[viewer][ui][session]") {
+  Harness t;
+  t.app.params.material = -1;
+  t.app.params.sigma_s_per_mm = {1.25, 0.5, 0.75};
+  t.app.params.radius_mm = 7.5;
+  t.app.params.model = preset_model(ModelPreset::best);
+  t.app.params.sphere_source = ui::ExplorerParams::distant_light;
+  t.app.params.light_polar_deg = 120;
+  t.app.params.exposure = 1.5f;
+  t.app.orbit_camera(30, 10, 300, 300);
+  t.frames(2);
+  const std::string first = t.app.session_text();
+  const std::string path = std::string(SSS_TEST_OUTPUT_DIR) + "/session.json";
+  std::string why;
+  REQUIRE(t.app.save_session(path, &why));
+  Harness u;
+  REQUIRE(u.app.load_session(path));
+  CHECK(u.app.params == t.app.params);
+  CHECK(u.app.camera().orientation() == t.app.camera().orientation());
+  CHECK(u.app.session_text() == first);  // save → load → save: the same text
+  std::ofstream(path) << "{\"session\": 1, \"radius_mm\": 3, \"colour\": \"red\"}";
+  const ui::ExplorerParams before = u.app.params;
+  CHECK_FALSE(u.app.load_session(path));
+  CHECK_THAT(u.app.status().error, Catch::Contains("unknown field 'colour'"));
+  CHECK(u.app.params == before);
+  std::ofstream(path) << "{\"eta\": 5}";
+  CHECK_FALSE(u.app.load_session(path));
+  CHECK_THAT(u.app.status().error, Catch::Contains("field 'eta': 5 is outside the valid range [1, 2]"));
+}
+
+TEST_CASE("undo and redo restore the exact bits; a drag is one step", "[viewer][ui][session]") {
+  Harness t;
+  t.frames(2);
+  const ui::ExplorerParams start = t.app.params;
+  // A drag: the radius moves over several frames while the slider is held.
+  for (double r : {10.5, 11.25, 12.125}) {
+    t.app.params.radius_mm = r;
+    t.app.record_history(true);
+  }
+  t.app.record_history(false);  // released
+  t.app.params.exposure = 2;
+  t.app.record_history(false);
+  REQUIRE(t.app.undo());
+  CHECK(t.app.params.exposure == start.exposure);
+  CHECK(t.app.params.radius_mm == 12.125);
+  REQUIRE(t.app.undo());  // the whole drag at once
+  CHECK(t.app.params == start);
+  CHECK_FALSE(t.app.undo());
+  REQUIRE(t.app.redo());
+  CHECK(t.app.params.radius_mm == 12.125);
+}
+
+TEST_CASE("the copied profile command's CSV is the window's table", "[viewer][ui][session]") {
+  Harness t;
+  t.app.params.radius_mm = 8;
+  t.frames(3);
+  REQUIRE(t.app.shown());
+  const std::vector<ViewCommand> commands = view_commands(t.app.params, &*t.app.shown());
+  REQUIRE(commands.size() >= 4);  // profile per channel, render
+  std::vector<std::string> words;
+  std::stringstream in(commands[0].command);
+  for (std::string w; in >> w;) words.push_back(w);
+  REQUIRE(words[0] == "sss-explorer");
+  words.erase(words.begin());
+  std::ostringstream out, err;
+  REQUIRE(cli::run(words, out, err) == 0);
+  std::istringstream csv(out.str());
+  std::vector<double> exact;
+  for (std::string line; std::getline(csv, line);) {
+    if (line.empty() || line[0] == '#' || line[0] == 'd') continue;
+    exact.push_back(std::stod(line.substr(line.find(',') + 1)));
+  }
+  const Profile& red = t.app.shown()->profiles[0];
+  REQUIRE(exact.size() == red.exact.size());
+  for (std::size_t i = 0; i < exact.size(); ++i) {
+    INFO("sample " << i);
+    // The same series; the window sums three channels at once, the command one: the same
+    // numbers but for the last bits of the shared summation (1e-14 of the value).
+    CHECK(exact[i] == Approx(red.exact[i]).epsilon(1e-14));
+  }
+}
+
+TEST_CASE("screenshot --session with export's JSON is the screenshot of the same options",
+          "[viewer][ui][session]") {
+  const std::string dir = std::string(SSS_TEST_OUTPUT_DIR);
+  std::ostringstream out, err;
+  REQUIRE(cli::run({"export", "--material", "Marble", "--radius", "12", "--exposure", "1",
+                    "--width", "640", "--height", "400", "--out", dir + "/session_export"},
+                   out, err) == 0);
+  INFO(err.str());
+  REQUIRE(cli::run({"screenshot", "--session", dir + "/session_export.json", "--width", "640",
+                    "--height", "400", "--out", dir + "/from_session.png"},
+                   out, err) == 0);
+  REQUIRE(cli::run({"screenshot", "--material", "Marble", "--radius", "12", "--exposure", "1",
+                    "--width", "640", "--height", "400", "--out", dir + "/from_options.png"},
+                   out, err) == 0);
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  const std::string a = bytes(dir + "/from_session.png"), b = bytes(dir + "/from_options.png");
+  REQUIRE(a.size() > 1000);
+  CHECK(a == b);  // byte for byte
+  std::ostringstream e2;
+  CHECK(cli::run({"screenshot", "--session", dir + "/missing.json", "--width", "64", "--height", "64",
+                  "--out", dir + "/x.png"},
+                 out, e2) == 2);
+  CHECK_THAT(e2.str(), Catch::Contains("missing.json: cannot be opened"));
 }

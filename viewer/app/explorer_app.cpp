@@ -1,5 +1,9 @@
 #include "app/explorer_app.h"
 
+#include <fstream>
+
+#include "app/view_commands.h"
+
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -329,7 +333,13 @@ void ExplorerApp::build_ui() {
       params.exposure = std::min(8.0f, params.exposure + 0.5f);
     if (ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT) || ImGui::IsKeyPressed(GLFW_KEY_MINUS))
       params.exposure = std::max(-8.0f, params.exposure - 0.5f);
+    if (ImGui::IsKeyPressed(GLFW_KEY_C) && !io.KeyCtrl) show_commands = !show_commands;
+    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Z)) io.KeyShift ? redo() : undo();
+    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Y)) redo();
+    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S)) ImGui::OpenPopup("Save session");
+    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_O)) ImGui::OpenPopup("Open session");
   }
+  session_popups();
   const float w = io.DisplaySize.x, h = io.DisplaySize.y;
   const float ui_scale = ImGui::GetFontSize() / 13.0f;  // 13 px: ImGui's default font
   const float left = std::clamp(w * 0.32f, 300.0f * ui_scale, 460.0f * ui_scale);
@@ -368,9 +378,31 @@ void ExplorerApp::build_ui() {
     if (ui::draw_speed_panel(speed_.data(params))) speed_.start(params);
     ImGui::End();
   }
+  if (show_commands) {
+    ImGui::SetNextWindowPos(ImVec2(w * 0.5f, h * 0.5f), ImGuiCond_FirstUseEver, ImVec2(0.5f, 0.5f));
+    ImGui::SetNextWindowSize(ImVec2(w * 0.7f, 0), ImGuiCond_FirstUseEver);
+    ImGui::Begin("Commands behind the view", &show_commands);
+    int k = 0;
+    for (const ViewCommand& v : view_commands(params, shown_ ? &*shown_ : nullptr)) {
+      ImGui::PushID(k++);
+      if (ImGui::SmallButton("copy")) ImGui::SetClipboardText(v.command.c_str());
+      ImGui::SameLine();
+      ImGui::TextUnformatted(v.what.c_str());
+      ImGui::PushTextWrapPos(0);
+      ImGui::TextDisabled("%s", v.command.size() > 600 ? (v.command.substr(0, 600) + " ...").c_str() : v.command.c_str());
+      ImGui::PopTextWrapPos();
+      ImGui::PopID();
+    }
+    ImGui::End();
+  }
   if (show_help) {
     ImGui::SetNextWindowPos(ImVec2(w * 0.5f, h * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
     ImGui::Begin("Help", &show_help, ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::Text("Ctrl+Z      undo a parameter change (a slider drag is one step)");
+    ImGui::Text("Ctrl+Shift+Z, Ctrl+Y  redo");
+    ImGui::Text("Ctrl+S      save the session (JSON: the whole view, camera included)");
+    ImGui::Text("Ctrl+O      open a session");
+    ImGui::Text("C           the commands behind the view, with copy buttons");
     ImGui::Text("F1 / H      this help");
     ImGui::Text("R           reset the plots' zoom");
     ImGui::Text("+ / -       exposure up / down half a stop");
@@ -389,6 +421,7 @@ void ExplorerApp::build_ui() {
   const bool lit_missing =
       (params.sphere_source == ui::ExplorerParams::distant_light && !requested_lit_) ||
       (params.sphere_source == ui::ExplorerParams::environment_light && !requested_env_);
+  record_history(c.dragging);
   const bool changed = !params.same_computation(requested_) || lit_missing;
   if (camera_auto_ && framed_source_ != params.sphere_source) frame_default();
   if (first_ || changed || (was_dragging_ && !c.dragging)) {
@@ -679,6 +712,85 @@ void ExplorerApp::render(int fb_width, int fb_height) {
     }
   }
   imgui_.render(ImGui::GetDrawData(), fb_width, fb_height);
+}
+
+void ExplorerApp::record_history(bool dragging) {
+  if (dragging) return;  // a drag is one step: recorded once it ends
+  if (!history_.empty() && history_[history_at_] == params) return;
+  history_.resize(history_.empty() ? 0 : history_at_ + 1);  // a new change drops the redo tail
+  history_.push_back(params);
+  history_at_ = history_.size() - 1;
+  constexpr std::size_t kMaxHistory = 500;
+  if (history_.size() > kMaxHistory) {
+    history_.erase(history_.begin());
+    --history_at_;
+  }
+}
+
+bool ExplorerApp::undo() {
+  if (history_.empty() || history_at_ == 0) return false;
+  params = history_[--history_at_];
+  return true;
+}
+
+bool ExplorerApp::redo() {
+  if (history_at_ + 1 >= history_.size()) return false;
+  params = history_[++history_at_];
+  return true;
+}
+
+std::string ExplorerApp::session_text() const { return session_json(params, &camera_); }
+
+void ExplorerApp::apply_session(const Session& session) {
+  params = session.params;
+  if (session.has_camera) {
+    camera_ = session.camera;
+    camera_auto_ = false;
+  }
+}
+
+bool ExplorerApp::save_session(const std::string& path, std::string* error) const {
+  std::ofstream out(path, std::ios::binary);
+  out << session_text();
+  out.close();
+  if (!out && error) *error = "cannot write " + path;
+  return static_cast<bool>(out);
+}
+
+bool ExplorerApp::load_session(const std::string& path) {
+  try {
+    apply_session(read_session(path));
+    status_.error.clear();
+    return true;
+  } catch (const SessionError& e) {
+    status_.error = e.what();  // the view stays as it was
+    return false;
+  }
+}
+
+void ExplorerApp::session_popups() {
+  for (const char* title : {"Save session", "Open session"}) {
+    if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) continue;
+    const bool save = title[0] == 'S';
+    ImGui::TextUnformatted(save ? "Save the view (everything but the plots' zoom) as JSON:"
+                                : "Open a session (a file saved here, or export's JSON):");
+    ImGui::SetNextItemWidth(420);
+    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+    const bool enter = ImGui::InputText("##path", session_path_, sizeof session_path_,
+                                        ImGuiInputTextFlags_EnterReturnsTrue);
+    if (ImGui::Button(save ? "Save" : "Open") || enter) {
+      std::string why;
+      if (save ? save_session(session_path_, &why) : load_session(session_path_)) {
+        figure_message_ = std::string(save ? "saved the session to " : "opened the session ") + session_path_;
+      } else if (save) {
+        status_.error = why;
+      }
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
 }
 
 }  // namespace sss

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "app/explorer_compute.h"
+#include "app/session.h"
 #include "app/figure_launch.h"
 #include "app/mc_accumulator.h"
 #include "app/speed_probe.h"
@@ -66,6 +67,21 @@ class ExplorerApp {
   // Set by the panel's button; the platform reads the framebuffer back and calls
   // export_figure (the plot panel is cropped from it).
   bool export_requested = false;
+  bool show_commands = false;  // the commands behind the view (C)
+
+  // Sessions (issue #24): the view as JSON (app/session.h), and back. A session that does
+  // not load leaves the view as it was and says why in the status.
+  std::string session_text() const;
+  void apply_session(const Session& session);
+  bool save_session(const std::string& path, std::string* error) const;
+  bool load_session(const std::string& path);
+  // Undo and redo of parameter changes (Ctrl+Z, Ctrl+Shift+Z), a slider drag one step.
+  bool undo();
+  bool redo();
+  std::size_t history_size() const { return history_.size(); }
+  // Each frame records the settled parameters; while `dragging` (a slider held) it waits, so
+  // that the drag is one step. Public for tests.
+  void record_history(bool dragging);
   // Writes <prefix>.png (the plot panel), .csv (its data, every parameter and unit in the
   // header) and .json (the parameters and the command that regenerates all three).
   // Returns the paths written, or throws std::runtime_error.
@@ -120,6 +136,10 @@ class ExplorerApp {
   bool requested_lit_ = false;  // the last request asked for the distant light too
   bool requested_env_ = false;  // ... and for the environment
   ui::PlotView bands_view_;
+  std::vector<ui::ExplorerParams> history_;  // every settled state, oldest first
+  std::size_t history_at_ = 0;               // the one on screen
+  char session_path_[512] = "sss-explorer-session.json";
+  void session_popups();  // Ctrl+S / Ctrl+O: the path, then save or open
   bool was_dragging_ = false, first_ = true, uploaded_ = false;
   gl::SphereCamera camera_;
   bool camera_auto_ = true;     // the user has not moved the camera since the last reset

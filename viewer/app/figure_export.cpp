@@ -1,3 +1,4 @@
+#include "app/session.h"
 #include "app/figure_export.h"
 
 #include <cmath>
@@ -102,27 +103,14 @@ std::vector<std::string> write_figure(const ui::ExplorerParams& p, const Compute
   }
   if (!c) throw std::runtime_error("cannot write " + csv);
 
+  // The JSON is a session (app/session.h): `--session` on screenshot, render and export,
+  // and the window's Open, read it back; the command and files are export's own fields.
   std::ofstream j(json);
-  auto array = [](const std::array<double, 3>& v, bool rgb) {
-    return rgb ? "[" + format_number(v[0]) + ", " + format_number(v[1]) + ", " +
-                     format_number(v[2]) + "]"
-               : "[" + format_number(v[0]) + "]";
-  };
-  j << "{\n  \"command\": " << json_string(command) << ",\n"
-    << "  \"material\": \"" << (p.material >= 0 ? jensen_materials()[p.material].name : "custom")
-    << "\",\n  \"sigma_s_per_mm\": " << array(p.sigma_s_per_mm, p.rgb)
-    << ",\n  \"sigma_a_per_mm\": " << array(p.sigma_a_per_mm, p.rgb)
-    << ",\n  \"eta\": " << format_number(p.eta) << (p.g != 0 ? ",\n  \"g\": " + format_number(p.g) : std::string())
-    << ",\n  \"model\": \"" << model_label(p.model)
-    << "\",\n  \"radius_mm\": "
-    << (p.half_space ? std::string("\"inf\"") : format_number(p.radius_mm))
-    << ",\n  \"tolerance\": " << format_number(std::pow(10.0, p.log10_tolerance))
-    << ",\n  \"exposure_stops\": " << format_number(p.exposure) << ",\n  \"backend\": \""
-    << (p.backend == 1 ? "opencl" : "cpu") << "\",\n  \"precision\": \""
-    << (p.precision ? "float" : "double") << "\",\n  \"reflectance_units\": \"mm^-2 per unit source power\""
-    << ",\n  \"note\": \"the plot is regenerated at its auto-fitted range; a zoom is not reproduced\""
-    << ",\n  \"files\": {\"png\": " << json_string(png) << ", \"csv\": " << json_string(csv)
-    << "}\n}\n";
+  j << session_json(p, nullptr,
+                    "  \"command\": " + json_string(command) +
+                        ",\n  \"reflectance_units\": \"mm^-2 per unit source power\"" +
+                        ",\n  \"note\": \"the plot is regenerated at its auto-fitted range; a zoom is not reproduced\"" +
+                        ",\n  \"files\": {\"png\": " + json_string(png) + ", \"csv\": " + json_string(csv) + "}");
   if (!j) throw std::runtime_error("cannot write " + json);
   return {png, csv, json};
 }

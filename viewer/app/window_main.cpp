@@ -48,7 +48,7 @@ void install_input_notes(GLFWwindow* window) {
 
 }  // namespace
 
-int run_window(std::ostream& err) {
+int run_window(std::ostream& err, const Session* session) {
   if (!glfwInit()) {
     err << "sss-explorer: cannot open a window (no display?)\n";
     return 3;
@@ -94,6 +94,7 @@ int run_window(std::ostream& err) {
       err << "sss-explorer: " << error << "\n";
       status = 1;
     }
+    if (session) app.apply_session(*session);
     int settle = kSettleFrames;
     bool animating = true;
     while (status == 0 && !glfwWindowShouldClose(window)) {

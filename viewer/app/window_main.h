@@ -4,5 +4,7 @@
 #include <ostream>
 
 namespace sss {
-int run_window(std::ostream& err);
+struct Session;
+// `session`, when given, is applied to the window before its first frame.
+int run_window(std::ostream& err, const Session* session = nullptr);
 }

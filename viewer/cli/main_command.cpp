@@ -20,8 +20,8 @@ SYNOPSIS
                                        against the angle from the light, as CSV
     sss-explorer lut [options]         Penner's pre-integrated skin table (N.L against
                                        curvature, per channel) as EXR, PNG or CSV
-    sss-explorer                       the explorer window; with no display, a headless
-                                       screenshot of it (the path is printed)
+    sss-explorer [--session FILE]      the explorer window (with a saved session); with no
+                                       display, a headless screenshot of it
     sss-explorer render [options]      the split shaded sphere to a PNG, headless (OSMesa)
     sss-explorer screenshot [options]  the whole explorer window to a PNG, headless
     sss-explorer export [options]      the figure: plot PNG, data CSV, parameters JSON
@@ -185,6 +185,9 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     err << "sss-explorer help: unknown command '" << rest[0] << "' (commands: "
         << command_names(true) << ")\n";
     return 2;
+  }
+  if (command == "--session") {  // the window (or its headless screenshot) with a session
+    if (const Command* c = find_command("window", &why)) return c->run(args, out, err);
   }
   if (const Command* c = find_command(command, &why)) return c->run(rest, out, err);
   if (!why.empty()) {

@@ -8,6 +8,7 @@
 #include "command_support.h"
 #include "commands.h"
 #include "app/headless_screenshot.h"
+#include "app/session.h"
 #include "environment_options.h"
 #include "headless/headless_render.h"
 #include "materials.h"
@@ -32,6 +33,7 @@ SYNOPSIS
                             [--precision double|float] [--device N]
                             [--source point|beam] [--boundary extrapolated|robin]
                             [--env SPEC [--env-rotation DEG]] [--shape ellipsoid:A,B,C]
+    sss-explorer screenshot --session FILE --width W --height H --out FILE.png [overrides]
 
 DESCRIPTION
     Runs the explorer's own panels and renderers offscreen through OSMesa for a few
@@ -41,7 +43,9 @@ DESCRIPTION
     stand beside the profiles; with --env SPEC [--env-rotation DEG] it is in its
     environment mode (the specs of `sss-explorer env`) with the band-factor plot beside
     them. --source and --boundary choose the exact model as for `profile` (the window's
-    Model panel).
+    Model panel). --session FILE (the window's Ctrl+S, or export's JSON) takes the whole
+    view from a session; --radius, --exposure, --light, --source/--boundary, --env,
+    --shape and --backend given beside it override it.
 )";
 
 const char* const kRenderHelp = R"(NAME
@@ -204,15 +208,78 @@ const std::vector<std::string> kSceneOptions = {"material", "sigma-s",   "sigma-
 
 }  // namespace
 
+// screenshot --session FILE: the session's view (app/session.h), the options given beside it
+// overriding it: the size and path (required), the radius, exposure, light, model,
+// environment, shape and backend.
+int screenshot_session(const Arguments& a, std::ostream& err) {
+  Session s;
+  try {
+    s = read_session(*a.text("session"));
+  } catch (const SessionError& e) {
+    throw UsageError(e.what());
+  }
+  ui::ExplorerParams p = s.params;
+  if (a.has("material") || a.has("sigma-s") || a.has("sigma-a") || a.has("eta"))
+    throw UsageError("--session: the medium comes from the session (edit it there, or leave --session out)");
+  const auto width = a.integer("width"), height = a.integer("height");
+  if (!width || !height) throw UsageError("missing --width or --height");
+  if (*width < 16 || *width > 8192) throw ParameterError("width", double(*width), "[16, 8192] pixels", "");
+  if (*height < 16 || *height > 8192) throw ParameterError("height", double(*height), "[16, 8192] pixels", "");
+  const auto path = a.text("out");
+  if (!path || path->empty()) throw UsageError("missing --out FILE.png");
+  if (const auto r = a.number("radius")) {
+    p.half_space = std::isinf(*r);
+    if (!p.half_space) p.radius_mm = *r;
+  }
+  if (const auto e = a.number("exposure")) {
+    require_in_range("exposure", *e, -8, 8, "stops");
+    p.exposure = float(*e);
+  }
+  if (const auto light = a.number("light")) {
+    require_in_range("light", *light, 0, 180, "degrees");
+    p.sphere_source = ui::ExplorerParams::distant_light;
+    p.light_polar_deg = float(*light);
+    p.light_azimuth_deg = 0;
+  }
+  if (a.has("source") || a.has("boundary")) p.model = resolve_model(a);
+  if (a.has("shape")) {
+    const Ellipsoid e = parse_ellipsoid(*a.text("shape"));
+    p.ellipsoid = true;
+    p.axes_mm = {e.a, e.b, e.c};
+  }
+  if (a.has("env")) {
+    const ResolvedEnvironment env = resolve_environment(a);
+    p.sphere_source = ui::ExplorerParams::environment_light;
+    p.environment = env.spec;
+    p.environment_rotation_deg = float(env.rotation_deg);
+  }
+  if (const auto b = a.text("backend")) p.backend = *b == "opencl" ? 1 : 0;
+  for (int c = 0; c < (p.rgb ? 3 : 1); ++c) {
+    const Medium m{p.sigma_s_per_mm[c], p.sigma_a_per_mm[c], p.eta, p.g};
+    validate(m);
+    if (!p.half_space) validate_radius(m, p.radius_mm);
+  }
+  const Image image = screenshot_headless(p, int(*width), int(*height));
+  if (!write_png(*path, image.width, image.height, image.rgba)) {
+    err << "sss-explorer screenshot: cannot write " << *path << "\n";
+    return 1;
+  }
+  err << "sss-explorer screenshot: wrote " << *path << " (" << image.width << "x" << image.height
+      << ", the explorer window, session " << *a.text("session") << "; GL: " << image.renderer << ")\n";
+  return 0;
+}
+
 int run_screenshot(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded("screenshot", err, [&] {
     std::vector<std::string> options = kSceneOptions;
-    options.insert(options.end(), {"source", "boundary", "env", "env-rotation", "sh-order", "shape"});
+    options.insert(options.end(), {"source", "boundary", "env", "env-rotation", "sh-order", "shape",
+                                   "session"});
     const Arguments a(args, options, {"help"});
     if (a.has("help")) {
       out << kScreenshotHelp;
       return 0;
     }
+    if (a.has("session")) return screenshot_session(a, err);
     const Scene sc = resolve_scene(a);
     ui::ExplorerParams p;
     p.material = sc.material;

@@ -113,4 +113,19 @@ void light_angles(const Vec3& d, double* polar_deg, double* azimuth_deg) {
   *azimuth_deg = std::hypot(d.x, d.y) > 0 ? degrees(std::atan2(d.x, d.y)) : 0.0;
 }
 
+void SphereCamera::set_orientation(const std::array<double, 9>& r) {
+  // Gram–Schmidt on the columns (the camera's x and y in world coordinates), z = x × y.
+  double x[3] = {r[0], r[3], r[6]}, y[3] = {r[1], r[4], r[7]};
+  const double nx = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+  if (!(nx > 0)) return;
+  for (double& v : x) v /= nx;
+  const double d = x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+  for (int i = 0; i < 3; ++i) y[i] -= d * x[i];
+  const double ny = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+  if (!(ny > 0)) return;
+  for (double& v : y) v /= ny;
+  const double z[3] = {x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
+  rotation_ = {x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2]};
+}
+
 }  // namespace sss::gl

@@ -50,6 +50,10 @@ class SphereCamera {
   // drag can put a light anywhere.
   static Vec3 normal_through(const std::array<double, 2>& q);
 
+ // The orientation, for sessions (row-major camera-to-world); set_orientation re-orthonormalises.
+  const std::array<double, 9>& orientation() const { return rotation_; }
+  void set_orientation(const std::array<double, 9>& r);
+
  private:
   // Camera-to-world rotation, row-major: its columns are the camera's x, y, z in world
   // coordinates.
