@@ -914,6 +914,19 @@ TEST_CASE("screenshot --session with export's JSON is the screenshot of the same
   const std::string a = bytes(dir + "/from_session.png"), b = bytes(dir + "/from_options.png");
   REQUIRE(a.size() > 1000);
   CHECK(a == b);  // byte for byte
+  // render --session and export --session read the same file.
+  REQUIRE(cli::run({"render", "--session", dir + "/session_export.json", "--width", "96", "--height", "96",
+                    "--out", dir + "/render_session.png"}, out, err) == 0);
+  REQUIRE(cli::run({"render", "--material", "Marble", "--radius", "12", "--exposure", "1", "--width", "96",
+                    "--height", "96", "--out", dir + "/render_options.png"}, out, err) == 0);
+  CHECK(bytes(dir + "/render_session.png") == bytes(dir + "/render_options.png"));
+  REQUIRE(cli::run({"export", "--session", dir + "/session_export.json", "--width", "640", "--height", "400",
+                    "--out", dir + "/session_again"}, out, err) == 0);
+  auto data = [&](const std::string& path) {  // past the title and the command (its --out)
+    const std::string text = bytes(path);
+    return text.substr(text.find('\n', text.find('\n') + 1));
+  };
+  CHECK(data(dir + "/session_again.csv") == data(dir + "/session_export.csv"));
   std::ostringstream e2;
   CHECK(cli::run({"screenshot", "--session", dir + "/missing.json", "--width", "64", "--height", "64",
                   "--out", dir + "/x.png"},

@@ -40,6 +40,35 @@ std::string channel_medium(const ui::ExplorerParams& p, int c) {
 
 }  // namespace
 
+std::vector<std::string> render_arguments(const ui::ExplorerParams& p) {
+  std::vector<std::string> a;
+  auto add = [&](std::initializer_list<std::string> words) { a.insert(a.end(), words); };
+  if (p.material >= 0 && p.rgb) {
+    add({"--material", jensen_materials()[p.material].name});
+  } else {
+    auto list = [&](const std::array<double, 3>& v) {
+      return p.rgb ? format_number(v[0]) + "," + format_number(v[1]) + "," + format_number(v[2]) : format_number(v[0]);
+    };
+    add({"--sigma-s", list(p.sigma_s_per_mm), "--sigma-a", list(p.sigma_a_per_mm), "--eta", format_number(p.eta)});
+  }
+  if (p.ellipsoid)
+    add({"--shape", "ellipsoid:" + format_number(p.axes_mm[0]) + "," + format_number(p.axes_mm[1]) + "," +
+                        format_number(p.axes_mm[2])});
+  else
+    add({"--radius", p.half_space ? std::string("inf") : format_number(p.radius_mm)});
+  if (p.sphere_source == ui::ExplorerParams::distant_light) add({"--light", format_number(p.light_polar_deg)});
+  if (p.sphere_source == ui::ExplorerParams::environment_light) {
+    add({"--env", p.environment});
+    if (p.environment_rotation_deg != 0) add({"--env-rotation", format_number(p.environment_rotation_deg)});
+    const char* tones[3] = {"drago", "aces", "linear"};
+    if (p.tone_map != 0) add({"--tone", tones[p.tone_map]});
+    if (p.specular) add({"--specular", format_number(p.roughness)});
+  }
+  if (p.right_half && !p.ellipsoid) add({"--right", renderer_column_name(*p.right_half)});
+  if (p.exposure != 0) add({"--exposure", format_number(p.exposure)});
+  return a;
+}
+
 std::vector<ViewCommand> view_commands(const ui::ExplorerParams& p, const ComputeResult* shown) {
   std::vector<ViewCommand> out;
   const std::string radius = p.half_space ? "inf" : format_number(p.radius_mm);
@@ -62,27 +91,7 @@ std::vector<ViewCommand> view_commands(const ui::ExplorerParams& p, const Comput
     }
   if (!p.half_space) {
     std::string cmd = "sss-explorer render";
-    if (p.material >= 0 && p.rgb) {
-      cmd += std::string(" --material ") + jensen_materials()[p.material].name;
-    } else {
-      auto list = [&](const std::array<double, 3>& v) {
-        return p.rgb ? format_number(v[0]) + "," + format_number(v[1]) + "," + format_number(v[2]) : format_number(v[0]);
-      };
-      cmd += " --sigma-s " + list(p.sigma_s_per_mm) + " --sigma-a " + list(p.sigma_a_per_mm) + " --eta " + format_number(p.eta);
-    }
-    cmd += p.ellipsoid ? " --shape ellipsoid:" + format_number(p.axes_mm[0]) + "," + format_number(p.axes_mm[1]) +
-                             "," + format_number(p.axes_mm[2])
-                       : " --radius " + radius;
-    if (p.sphere_source == ui::ExplorerParams::distant_light) cmd += " --light " + format_number(p.light_polar_deg);
-    if (p.sphere_source == ui::ExplorerParams::environment_light) {
-      cmd += " --env " + shell_quote(p.environment);
-      if (p.environment_rotation_deg != 0) cmd += " --env-rotation " + format_number(p.environment_rotation_deg);
-      const char* tones[3] = {"drago", "aces", "linear"};
-      if (p.tone_map != 0) cmd += std::string(" --tone ") + tones[p.tone_map];
-      if (p.specular) cmd += " --specular " + format_number(p.roughness);
-    }
-    if (p.right_half && !p.ellipsoid) cmd += std::string(" --right ") + renderer_column_name(*p.right_half);
-    if (p.exposure != 0) cmd += " --exposure " + format_number(p.exposure);
+    for (const std::string& word : render_arguments(p)) cmd += " " + shell_quote(word);
     cmd += " --width 512 --height 512 --out sphere.png";
     out.push_back({"render (the sphere; the home view)", cmd});
   }

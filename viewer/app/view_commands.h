@@ -15,6 +15,10 @@ struct ViewCommand {
   std::string command;  // shell-quoted, starting "sss-explorer "
 };
 
+// `render`'s options for the view's sphere (no size or path): the command panel's, and what
+// `render --session` reads a session as.
+std::vector<std::string> render_arguments(const ui::ExplorerParams& params);
+
 std::vector<ViewCommand> view_commands(const ui::ExplorerParams& params, const ComputeResult* shown);
 
 }  // namespace sss

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -9,6 +10,7 @@
 #include "commands.h"
 #include "app/headless_screenshot.h"
 #include "app/session.h"
+#include "app/view_commands.h"
 #include "environment_options.h"
 #include "headless/headless_render.h"
 #include "materials.h"
@@ -100,6 +102,9 @@ OPTIONS
                        of its model, the environment's +z up on the image and its +x (a
                        latitude-longitude image's centre) towards the camera
     --env-rotation DEG turns the environment about its +z, in [-360, 360]
+    --session FILE     the view of a session (the window's Ctrl+S, or export's JSON): its
+                       medium, radius or shape, light, environment, right half and exposure
+                       as these options; the options given beside it replace the session's
     --tone T           drago (default), aces (ACES filmic, Narkowicz 2015) or linear, after
                        --exposure, the peak at 1 at 0 EV (Drago: at its L_d,max)
     --shape ellipsoid:A,B,C
@@ -342,6 +347,8 @@ SYNOPSIS
                         [--g G] [--diffusion classical|grosjean] [--single-scattering]
                         [--exitance flux|flux-fluence]
                         [--width W --height H] --out PREFIX
+    sss-explorer export --session FILE [--radius R] [--exposure EV] [--tolerance T]
+                        [--width W --height H] --out PREFIX
 
 DESCRIPTION
     Runs the explorer headless (OSMesa, W x H, default 1400 x 880) and writes PREFIX.png (the plot
@@ -359,7 +366,7 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     const Arguments a(args,
                       {"material", "sigma-s", "sigma-a", "eta", "radius", "tolerance",
                        "exposure", "backend", "precision", "device", "out", "width", "height",
-                       "source", "boundary", "g", "diffusion", "exitance"},
+                       "source", "boundary", "g", "diffusion", "exitance", "session"},
                       {"help", "log-distance", "planar", "single-scattering"});
     if (a.has("help")) {
       out << kExportHelp;
@@ -367,7 +374,16 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
     }
     ui::ExplorerParams p;
     p.linked = false;
-    if (const auto name = a.text("material")) {
+    const bool from_session = a.has("session");
+    if (from_session) {  // the session's view; the medium and model from it, not from options
+      for (const char* o : {"material", "sigma-s", "sigma-a", "eta", "g", "source", "boundary", "diffusion", "exitance"})
+        if (a.has(o)) throw UsageError(std::string("--") + o + ": the medium and model come from --session");
+      try {
+        p = read_session(*a.text("session")).params;
+      } catch (const SessionError& e) {
+        throw UsageError(e.what());
+      }
+    } else if (const auto name = a.text("material")) {
       const Material* m = find_material(*name);
       if (!m) throw UsageError("--material: unknown material '" + *name + "'");
       p.material = static_cast<int>(m - jensen_materials().data());
@@ -391,31 +407,38 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
       if (p.material >= 0 && *eta != p.eta) p.material = -1;  // no longer the preset
       p.eta = *eta;
     }
-    p.g = a.number("g").value_or(0.0);
+    if (!from_session) p.g = a.number("g").value_or(0.0);
     const auto radius = a.number("radius");
-    if (!radius) throw UsageError("missing --radius");
-    p.half_space = std::isinf(*radius);
-    p.radius_mm = p.half_space ? 10.0 : *radius;
-    const double tolerance = a.number("tolerance").value_or(1e-16);
-    require_in_range("tolerance", tolerance, 1e-16, 1e-4, "");
-    p.log10_tolerance = static_cast<float>(std::log10(tolerance));
-    p.exposure = static_cast<float>(a.number("exposure").value_or(0.0));
-    require_in_range("exposure", p.exposure, -8, 8, "stops");
-    p.log_distance = a.has("log-distance");
-    p.show_planar = a.has("planar");
-    p.model = resolve_model(a);
+    if (!radius && !from_session) throw UsageError("missing --radius");
+    if (radius) {
+      p.half_space = std::isinf(*radius);
+      p.radius_mm = p.half_space ? 10.0 : *radius;
+    }
+    if (const auto t = a.number("tolerance"); t || !from_session) {
+      const double tolerance = t.value_or(1e-16);
+      require_in_range("tolerance", tolerance, 1e-16, 1e-4, "");
+      p.log10_tolerance = static_cast<float>(std::log10(tolerance));
+    }
+    if (const auto e = a.number("exposure"); e || !from_session) {
+      p.exposure = static_cast<float>(e.value_or(0.0));
+      require_in_range("exposure", p.exposure, -8, 8, "stops");
+    }
+    if (!from_session || a.has("log-distance")) p.log_distance = a.has("log-distance");
+    if (!from_session || a.has("planar")) p.show_planar = a.has("planar");
+    if (!from_session) p.model = resolve_model(a);
     const std::string backend = a.text("backend").value_or("cpu");
     const std::string precision = a.text("precision").value_or("double");
     if (backend != "cpu" && backend != "opencl")
       throw UsageError("--backend: '" + backend + "' is not one of cpu, opencl");
     if (precision != "double" && precision != "float")
       throw UsageError("--precision: '" + precision + "' is not one of double, float");
-    p.backend = backend == "opencl";
-    p.precision = precision == "float";
+    if (!from_session || a.has("backend")) p.backend = backend == "opencl";
+    if (!from_session || a.has("precision")) p.precision = precision == "float";
+    if (from_session && p.backend == -1) p.backend = 0;  // "auto": the export computes on the CPU
     const long long width = a.integer("width").value_or(1400), height = a.integer("height").value_or(880);
     if (width < 320 || width > 8192) throw ParameterError("width", double(width), "[320, 8192] pixels", "");
     if (height < 240 || height > 8192) throw ParameterError("height", double(height), "[240, 8192] pixels", "");
-    p.device = static_cast<int>(a.integer("device").value_or(0));
+    if (!from_session || a.has("device")) p.device = static_cast<int>(a.integer("device").value_or(0));
     const auto prefix = a.text("out");
     if (!prefix || prefix->empty()) throw UsageError("missing --out PREFIX");
     for (int c = 0; c < (p.rgb ? 3 : 1); ++c) {
@@ -433,8 +456,36 @@ int run_export(const std::vector<std::string>& args, std::ostream& out, std::ost
   });
 }
 
-int run_render(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int run_render(const std::vector<std::string>& given, std::ostream& out, std::ostream& err) {
   return guarded("render", err, [&] {
+    // --session FILE: the session's sphere as render's options (app/view_commands.h), those
+    // given beside it replacing the session's.
+    std::vector<std::string> args = given;
+    for (std::size_t i = 0; i + 1 < given.size(); ++i) {
+      if (given[i] != "--session") continue;
+      Session s;
+      try {
+        s = read_session(given[i + 1]);
+      } catch (const SessionError& e) {
+        throw UsageError(e.what());
+      }
+      std::vector<std::string> explicit_args(given.begin(), given.begin() + i);
+      explicit_args.insert(explicit_args.end(), given.begin() + i + 2, given.end());
+      auto has = [&](const std::string& option) {
+        return std::find(explicit_args.begin(), explicit_args.end(), option) != explicit_args.end();
+      };
+      const bool medium = has("--material") || has("--sigma-s") || has("--sigma-a");
+      args.clear();
+      const std::vector<std::string> from = render_arguments(s.params);
+      for (std::size_t k = 0; k < from.size(); k += 2) {  // option, value pairs
+        const bool is_medium = from[k] == "--material" || from[k] == "--sigma-s" || from[k] == "--sigma-a";
+        if (has(from[k]) || (medium && is_medium)) continue;
+        args.push_back(from[k]);
+        args.push_back(from[k + 1]);
+      }
+      args.insert(args.end(), explicit_args.begin(), explicit_args.end());
+      break;
+    }
     std::vector<std::string> options = kSceneOptions;
     options.insert(options.end(), {"right", "env", "env-rotation", "sh-order", "tone", "specular",
                                    "shape", "model"});
