@@ -12,7 +12,7 @@ find_package(PNG REQUIRED)             # libpng: the LUT as 16-bit PNG
 
 # Files the non-rendering commands write: PNG (stb), the LUT as EXR and 16-bit PNG.
 add_library(sss_files STATIC png_file.cpp lut_file.cpp band_factor_file.cpp text_quoting.cpp
-            environment_file.cpp environment_columns.cpp)
+            environment_file.cpp environment_columns.cpp agreement_text.cpp)
 target_include_directories(sss_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sss_files PUBLIC sss_core PkgConfig::STB tinyexr::tinyexr PNG::PNG)
 

@@ -536,3 +536,25 @@ TEST_CASE("the diffusion option grosjean names itself and reaches the exact colu
   CHECK(column(parse(ff.out), 1) == sphere_profile({1, 0.5, 1.3}, 10, {0.5, 2, 6}, fo).exact);
   require_refusal(with(args, {"--exitance", "radiance"}), "--exitance: 'radiance' is not one of flux, flux-fluence");
 }
+
+TEST_CASE("profile and lit say how far the simpler models follow the exact one", "[cli][needs]") {
+  // On a 10 m sphere the dipoles are the exact solution to far below 1 % over 30 mm; on a
+  // 10 mm Skin1 sphere the planar dipole leaves 10 % within a few millimetres.
+  const sss::testing::Run flat = sss::testing::run_cli(
+      {"profile", "--sigma-s", "1", "--sigma-a", "0.01", "--radius", "10000", "--samples", "16", "--max-distance", "30"});
+  REQUIRE(flat.status == 0);
+  CHECK_THAT(flat.out, Catch::Contains("# against exact, planar_dipole: within 1 % over all, to s = 30 mm"));
+  const sss::testing::Run skin = sss::testing::run_cli(
+      {"profile", "--material", "Skin1", "--channel", "r", "--radius", "10", "--samples", "64",
+       "--max-distance", "20", "--against-best"});
+  REQUIRE(skin.status == 0);
+  CHECK_THAT(skin.out, Catch::Contains("# against exact, planar_dipole: within 1 % to s = "));
+  CHECK_THAT(skin.out, Catch::Contains("# against best (beam/robin), planar_dipole:"));
+  const sss::testing::Run lit = sss::testing::run_cli(
+      {"lit", "--material", "Skin1", "--channel", "r", "--radius", "10000", "--samples", "7"});
+  REQUIRE(lit.status == 0);
+  // The dipole follows exact wherever exact is resolved (to the terminator here: past it
+  // exact is below its error); local is 0 at 90° where exact is not.
+  CHECK_THAT(lit.out, Catch::Contains("# against exact, dipole: within 1 % over all, to gamma = 90 deg"));
+  CHECK_THAT(lit.out, Catch::Contains("# against exact, local: within 1 % to gamma = 60 deg"));
+}

@@ -1,6 +1,7 @@
 #include "app/explorer_app.h"
 
 #include <fstream>
+#include <regex>
 
 #include "app/view_commands.h"
 
@@ -123,8 +124,10 @@ void ExplorerApp::note_opencl_unavailable(const std::string& why) {
 }
 
 std::string ExplorerApp::status_line() const {
-  return (status_.computing ? "[computing] " : "") + status_.backend +
-         (status_.summary.empty() ? "" : "; " + status_.summary);
+  std::string line = (status_.computing ? "[computing] " : "") + status_.backend +
+                     (status_.summary.empty() ? "" : "; " + status_.summary);
+  if (reproducible) line = std::regex_replace(line, std::regex("[0-9]+(\\.[0-9]+)? ms"), "– ms");
+  return line;
 }
 
 void ExplorerApp::request(bool preview) {
@@ -546,7 +549,8 @@ void ExplorerApp::plot_panel() {
   };
   const float footer_h =
       text_height(status_.error.empty() ? "" : status_.error + " (showing the last good result)") +
-      text_height(status_line()) + text_height(figure) + text_height(mc_message_);
+      text_height(status_line()) + text_height(figure) + text_height(mc_message_) +
+      text_height(shown_ ? shown_->needs : std::string());
   const float plot_h = std::max(4 * ImGui::GetTextLineHeightWithSpacing(),
                                 ImGui::GetContentRegionAvail().y - footer_h);
   static const std::vector<ui::PlotSeries> none;
@@ -613,6 +617,7 @@ void ExplorerApp::plot_panel() {
     ImGui::PopStyleColor();
   }
   ImGui::TextWrapped("%s", status_line().c_str());
+  if (shown_ && !shown_->needs.empty()) ImGui::TextDisabled("%s", shown_->needs.c_str());
   if (!figure.empty()) ImGui::TextDisabled("%s", figure.c_str());
   if (!mc_message_.empty()) ImGui::TextDisabled("%s", mc_message_.c_str());
   ImGui::End();

@@ -68,6 +68,9 @@ class ExplorerApp {
   // export_figure (the plot panel is cropped from it).
   bool export_requested = false;
   bool show_commands = false;  // the commands behind the view (C)
+  // Headless renders (screenshot, export) set it: the status line's run times are written as
+  // "– ms", so that the same view gives the same bytes (issue #24's session check).
+  bool reproducible = false;
 
   // Sessions (issue #24): the view as JSON (app/session.h), and back. A session that does
   // not load leaves the view as it was and says why in the status.

@@ -8,6 +8,7 @@
 
 #include <imgui.h>
 
+#include "agreement_text.h"
 #include "environment_file.h"
 #include "lighting/band_factors.h"
 #include "monte_carlo_ellipsoid.h"
@@ -375,6 +376,15 @@ ComputeResult compute_explorer(const ComputeRequest& request, const std::atomic<
       std::snprintf(text, sizeof text, "%s %.1f ms, ", request.preview ? "preview" : "full",
                     r.milliseconds);
       r.summary = text + pencil_summary;
+      if (!r.profiles.empty()) {
+        const Profile& pr = r.profiles[0];
+        r.needs = "against exact (" + std::string(channel_name(0, p.rgb)) + "): " +
+                  agreement_text("planar dipole", pr.distance_mm, pr.planar_dipole, pr.exact, pr.exact_error, "s", " mm");
+        for (const RendererCurves& k : r.renderer)
+          if (!k.pencil.empty())
+            r.needs += "; " + agreement_text(renderer_column_name(k.column), pr.distance_mm, k.pencil[0], pr.exact,
+                                             pr.exact_error, "s", " mm");
+      }
       if (r.has_lit) {
         std::snprintf(text, sizeof text, "; distant light: %zu angles, %.1f ms, %zu terms",
                       r.lit_table.samples(), lit_ms, r.lit_table.terms);

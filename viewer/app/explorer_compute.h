@@ -77,6 +77,9 @@ struct ComputeResult {
   double paper_peak_luminance = 0;
   double milliseconds = 0;
   std::string summary;
+  // What the scene needs (issue #24): how far the planar dipole and each overlaid renderer
+  // model stay within 1/5/10 % of the exact curve, first channel.
+  std::string needs;
   std::string opencl_fallback;  // OpenCL was asked for but unavailable: why (the CPU summed)
 };
 

@@ -28,6 +28,7 @@ Image screenshot_headless(const ui::ExplorerParams& params, int width, int heigh
       throw std::runtime_error(error);
     }
     app.params = params;
+    app.reproducible = true;
     for (int f = 0; f < frames; ++f) {
       ImGui::NewFrame();
       app.build_ui();

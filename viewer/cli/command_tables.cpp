@@ -1,5 +1,7 @@
 #include "command_tables.h"
 
+#include "parameter_error.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -167,8 +169,9 @@ std::unique_ptr<SeriesSummer> choose_summer(const std::string& command,
 
 std::vector<std::string> table_flags(const std::vector<std::string>& options) {
   std::vector<std::string> flags = {"help"};
-  if (std::find(options.begin(), options.end(), "source") != options.end())
-    flags.push_back("single-scattering");
+  auto has = [&](const char* o) { return std::find(options.begin(), options.end(), o) != options.end(); };
+  if (has("source")) flags.push_back("single-scattering");
+  if (has("distances") && !has("photons")) flags.push_back("against-best");  // profile's
   return flags;
 }
 

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "agreement_text.h"
 #include "command_support.h"
 
 namespace sss::cli {

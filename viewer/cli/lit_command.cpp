@@ -1,6 +1,7 @@
 // sss-explorer lit: the sphere under a distant light, B(γ)/E0 against the angle from the
 // light, exact beside the dipoles and the flat-surface value, as CSV.
 #include <algorithm>
+#include <chrono>
 #include <sstream>
 
 #include "arguments.h"
@@ -209,6 +210,16 @@ CommandTable lit_table(const std::vector<std::string>& args, const Arguments& a,
   const std::vector<NamedColumn> renderer =
       renderer_lit_columns(r.medium.medium, r.medium.radius_mm, r.angles, r.renderer, lo);
   CommandTable t = make_table(args, r, p, renderer);
+  // What the scene needs (issue #24): how far from the light each simpler column follows exact.
+  int k = 0;
+  for (const auto& [name, column] : {std::pair<const char*, const std::vector<double>*>{"dipole", &p.dipole},
+                                     {"chord_dipole", &p.chord_dipole}, {"local", &p.local}})
+    t.add("needs " + std::to_string(k++),
+          "against exact, " + agreement_text(name, p.angle_deg, *column, p.exact, p.exact_error, "gamma", " deg"));
+  for (std::size_t i = 0; i < renderer.size(); ++i)
+    t.add("needs " + std::to_string(k++),
+          "against exact, " + agreement_text(renderer[i].name, p.angle_deg, renderer[i].values, p.exact,
+                                             p.exact_error, "gamma", " deg"));
   t.fell_back = r.backend.backend == "opencl" && !summer;
   return t;
 }

@@ -1,3 +1,4 @@
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -81,6 +82,10 @@ OPTIONS
                        moments of the internal Fresnel reflectance, and the boundary's A =
                        (1 + 3 C2)/(1 - 2 C1) from the same moments instead of [JMLH01]'s Fdr
                        fit; on the robin boundary that exitance is Phi/(2A) itself)
+    --against-best     also the '# against best' lines: how far the planar dipole and the
+                       --models stay within 1, 5 and 10 % of the best model (beam/robin), on
+                       at most 256 of the rows (one profile more); the '# against exact'
+                       lines, for the exact column, are always printed
     --models LIST      renderer models to add as columns, comma-separated: pbd (photon
                        beam diffusion as pbrt-v4: columns pbd, multiple + single
                        scattering, and pbd_multiple), burley (Christensen-Burley
@@ -239,9 +244,50 @@ CommandTable profile_table(const std::vector<std::string>& args, const Arguments
     throw ComputationError("the series did not converge within " + std::to_string(p.terms) +
                            " terms (tail bound " + format_number(p.truncation_bound) +
                            " mm^-2)");
-  std::vector<NamedColumn> renderer = renderer_pencil_columns(
-      r.medium.medium, r.medium.radius_mm, r.distances, r.renderer);
+  std::vector<NamedColumn> renderer =
+      renderer_pencil_columns(r.medium.medium, r.medium.radius_mm, r.distances, r.renderer);
+  // What the scene needs (issue #24): how far each simpler model stays near the exact one.
+  std::vector<std::string> needs;
+  needs.push_back(agreement_text("planar_dipole", p.distance_mm, p.planar_dipole, p.exact, p.exact_error, "s", " mm"));
+  needs.push_back(agreement_text("dipole", p.distance_mm, p.dipole, p.exact, p.exact_error, "s", " mm"));
+  for (std::size_t k = 0; k < renderer.size(); ++k)
+    needs.push_back(agreement_text(renderer[k].name, p.distance_mm, renderer[k].values, p.exact, p.exact_error,
+                                   "s", " mm"));
+  // And against the best model (sphere_model.h) when the exact column is another one.
+  std::vector<std::string> needs_best;
+  const SphereModel best = preset_model(ModelPreset::best);
+  if (a.has("against-best") && r.options.model != best && r.medium.radius_mm < INFINITY) {
+    ProfileOptions o = r.options;
+    o.model = best;
+    // The beam diverges at s = 0 and π R0: those rows aside. At most 256 rows, evenly
+    // spread: the comparison costs a profile of its own, which a long table should not pay
+    // in full (the positions it gives are then those rows').
+    std::vector<std::size_t> all;
+    for (std::size_t i = 0; i < r.distances.size(); ++i)
+      if (r.distances[i] > 0 && r.distances[i] < M_PI * r.medium.radius_mm) all.push_back(i);
+    std::vector<std::size_t> keep;
+    const std::size_t stride = std::max<std::size_t>(1, (all.size() + 255) / 256);
+    for (std::size_t k = 0; k < all.size(); k += stride) keep.push_back(all[k]);
+    auto pick = [&](const std::vector<double>& v) {
+      std::vector<double> out;
+      for (std::size_t i : keep) out.push_back(v[i]);
+      return out;
+    };
+    if (!keep.empty()) {
+      const Profile b = sphere_profiles({r.medium.medium}, r.medium.radius_mm, pick(r.distances), o).front();
+      needs_best.push_back(agreement_text("planar_dipole", b.distance_mm, pick(p.planar_dipole), b.exact,
+                                          b.exact_error, "s", " mm"));
+      for (const NamedColumn& n : renderer)
+        needs_best.push_back(agreement_text(n.name, b.distance_mm, pick(n.values), b.exact, b.exact_error, "s", " mm"));
+    }
+  }
   CommandTable t = make_table(args, r, std::move(p), std::move(renderer));
+  for (std::size_t k = 0; k < needs.size(); ++k)
+    t.add("needs " + std::to_string(k), "against exact, " + needs[k]);
+  for (std::size_t k = 0; k < needs_best.size(); ++k)
+    t.add("needs best " + std::to_string(k), "against best (beam/robin)" +
+                                                 std::string(r.distances.size() > 256 ? ", on 256 of the rows" : "") +
+                                                 ", " + needs_best[k]);
   t.fell_back = r.backend.backend == "opencl" && !summer;
   return t;
 }
