@@ -67,7 +67,8 @@ void draw_renderer_models(ExplorerParams& p) {
 }  // namespace
 
 ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
-                             int opencl_devices) {
+                             int opencl_devices, const std::vector<NamedMedium>& user_materials,
+                             const std::string& materials_note) {
   const ExplorerParams before = p;
   ControlsResult r;
   const auto& materials = jensen_materials();
@@ -83,8 +84,28 @@ ControlsResult draw_controls(ExplorerParams& p, const ExplorerStatus& status,
         p.eta = materials[i].eta;
       }
     }
+    if (!user_materials.empty()) ImGui::Separator();
+    for (const NamedMedium& m : user_materials) {
+      if (ImGui::Selectable((m.name + "##user").c_str(), false)) {
+        p.material = -1;  // the user's: a custom medium with its values
+        p.linked = false;
+        p.rgb = true;
+        p.sigma_s_per_mm = m.sigma_s_per_mm;
+        p.sigma_a_per_mm = m.sigma_a_per_mm;
+        p.eta = m.eta;
+      }
+    }
     ImGui::EndCombo();
   }
+  static char material_name[64] = "";
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.55f);
+  ImGui::InputTextWithHint("##material name", "name to save as", material_name, sizeof material_name);
+  ImGui::SameLine();
+  if (ImGui::SmallButton("Save material") && material_name[0] != '\0') r.save_material = material_name;
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Save these coefficients and eta by name, listed after the presets\n"
+                      "(in $XDG_CONFIG_HOME/sss-explorer/materials.json)");
+  if (!materials_note.empty()) ImGui::TextWrapped("%s", materials_note.c_str());
   ImGui::Checkbox("RGB", &p.rgb);
   ImGui::SameLine();
   if (ImGui::Checkbox("Link channels", &p.linked) && p.linked) {

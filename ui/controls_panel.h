@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "explorer_params.h"
 
@@ -17,9 +18,14 @@ struct ControlsResult {
   bool export_figure = false;  // the user asked for the figure export
   bool toggle_speed_panel = false;
   std::string named_figure;    // non-empty: `sss-explorer figure NAME` for these parameters
+  std::string save_material;   // non-empty: save the medium under this name (issue #24)
 };
 
+// `user_materials`: the user's saved media, listed after the [JMLH01] presets (selecting one
+// copies its values: a custom medium); `materials_note` shown under the combo (an unreadable
+// file).
 ControlsResult draw_controls(ExplorerParams& params, const ExplorerStatus& status,
-                             int opencl_devices);
+                             int opencl_devices, const std::vector<NamedMedium>& user_materials = {},
+                             const std::string& materials_note = "");
 
 }  // namespace sss::ui

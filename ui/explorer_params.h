@@ -84,6 +84,13 @@ void set_overlaid(ExplorerParams& p, RendererColumn c, bool on);
 // What the right half of the sphere shows: "dipole" or the column's name.
 std::string right_half_name(const ExplorerParams& p);
 
+// A named medium of the user's (the window's saved materials): three channels and η.
+struct NamedMedium {
+  std::string name;
+  std::array<double, 3> sigma_s_per_mm{}, sigma_a_per_mm{};
+  double eta = 1.3;
+};
+
 enum class PlotMarker { none, circle, square, diamond, triangle };
 
 // One curve of the plot: y against x, drawn in `colour` (ImGui packed ABGR).

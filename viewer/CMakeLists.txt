@@ -30,6 +30,7 @@ add_library(sss_viewer STATIC
   app/explorer_compute.cpp
   app/session.cpp
   app/view_commands.cpp
+  app/user_materials.cpp
   app/renderer_overlays.cpp
   app/explorer_app.cpp
   app/figure_export.cpp

@@ -13,6 +13,8 @@
 
 #include "app/explorer_app.h"
 #include "app/view_commands.h"
+#include "app/user_materials.h"
+#include <filesystem>
 #include "tolerances.h"
 #include "cli/commands.h"
 #include "png_file.h"
@@ -932,4 +934,34 @@ TEST_CASE("screenshot --session with export's JSON is the screenshot of the same
                   "--out", dir + "/x.png"},
                  out, e2) == 2);
   CHECK_THAT(e2.str(), Catch::Contains("missing.json: cannot be opened"));
+}
+
+TEST_CASE("user materials: saved by name, listed again, a corrupt file kept as it is",
+          "[viewer][ui][session]") {
+  const std::string dir = std::string(SSS_TEST_OUTPUT_DIR) + "/config";
+  std::filesystem::remove_all(dir);
+  setenv("XDG_CONFIG_HOME", dir.c_str(), 1);
+  CHECK(user_materials_path() == dir + "/sss-explorer/materials.json");
+  UserMaterials m = load_user_materials();
+  CHECK(m.materials.empty());
+  CHECK(m.error.empty());
+  ui::ExplorerParams p;
+  p.sigma_s_per_mm = {1.5, 1.25, 1};
+  p.eta = 1.44;
+  std::string why;
+  REQUIRE(save_user_material(m, "my wax", p, &why));
+  const UserMaterials again = load_user_materials();
+  REQUIRE(again.materials.size() == 1);
+  CHECK(again.materials[0].name == "my wax");
+  CHECK(again.materials[0].sigma_s_per_mm == p.sigma_s_per_mm);
+  CHECK(again.materials[0].eta == 1.44);
+  std::ofstream(m.path) << "{\"materials\": [ broken";
+  UserMaterials corrupt = load_user_materials();
+  CHECK_THAT(corrupt.error, Catch::Contains("is not a valid materials file"));
+  CHECK_FALSE(save_user_material(corrupt, "other", p, &why));
+  std::ifstream in(m.path);
+  std::stringstream text;
+  text << in.rdbuf();
+  CHECK(text.str() == "{\"materials\": [ broken");  // untouched
+  unsetenv("XDG_CONFIG_HOME");
 }

@@ -355,7 +355,15 @@ void ExplorerApp::build_ui() {
   // OpenCL is touched only once the user picks it: a CPU session never loads an ICD.
   if (params.backend == 1 && opencl_devices_ < 0)
     opencl_devices_ = static_cast<int>(opencl_devices().size());
-  const ui::ControlsResult c = ui::draw_controls(params, status_, std::max(0, opencl_devices_));
+  const ui::ControlsResult c = ui::draw_controls(params, status_, std::max(0, opencl_devices_),
+                                                 user_materials_.materials,
+                                                 user_materials_.error.empty() ? materials_note_ : user_materials_.error);
+  if (!c.save_material.empty()) {
+    std::string why;
+    materials_note_ = save_user_material(user_materials_, c.save_material, params, &why)
+                          ? "saved '" + c.save_material + "' to " + user_materials_.path
+                          : why;
+  }
   ImGui::PopItemWidth();
   show_speed ^= c.toggle_speed_panel;
   if (!c.named_figure.empty()) {

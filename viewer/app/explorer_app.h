@@ -11,6 +11,7 @@
 
 #include "app/explorer_compute.h"
 #include "app/session.h"
+#include "app/user_materials.h"
 #include "app/figure_launch.h"
 #include "app/mc_accumulator.h"
 #include "app/speed_probe.h"
@@ -139,6 +140,8 @@ class ExplorerApp {
   bool requested_lit_ = false;  // the last request asked for the distant light too
   bool requested_env_ = false;  // ... and for the environment
   ui::PlotView bands_view_;
+  UserMaterials user_materials_ = load_user_materials();
+  std::string materials_note_;
   std::vector<ui::ExplorerParams> history_;  // every settled state, oldest first
   std::size_t history_at_ = 0;               // the one on screen
   char session_path_[512] = "sss-explorer-session.json";
