@@ -965,3 +965,33 @@ TEST_CASE("user materials: saved by name, listed again, a corrupt file kept as i
   CHECK(text.str() == "{\"materials\": [ broken");  // untouched
   unsetenv("XDG_CONFIG_HOME");
 }
+
+TEST_CASE("A/B snapshots: an unchanged view has ratio 1, a change shows, the session keeps them",
+          "[viewer][ui][session]") {
+  Harness t;
+  t.frames(3);
+  REQUIRE(t.app.take_snapshot("before"));
+  std::vector<ui::PlotSeries> ratios = t.app.snapshot_ratios();
+  REQUIRE(ratios.size() == 3);  // per channel
+  for (const ui::PlotSeries& r : ratios)
+    for (double v : r.y)
+      if (std::isfinite(v)) CHECK(v == 1.0);  // the same curves, bit for bit
+  t.app.params.radius_mm = 20;
+  t.frames(3);
+  ratios = t.app.snapshot_ratios();
+  double far = 0;
+  for (double v : ratios[0].y)
+    if (std::isfinite(v)) far = std::max(far, std::fabs(v - 1));
+  CHECK(far > 0.05);  // a larger sphere: the exact curve moves, the snapshot does not
+  const std::string path = std::string(SSS_TEST_OUTPUT_DIR) + "/snapshots.json";
+  std::string why;
+  REQUIRE(t.app.save_session(path, &why));
+  Harness u;
+  REQUIRE(u.app.load_session(path));
+  REQUIRE(u.app.snapshots().size() == 1);
+  CHECK(u.app.snapshots()[0].name == "before");
+  CHECK(u.app.snapshots()[0].params.radius_mm == 10);
+  CHECK(u.app.snapshots()[0].exact[0].y == t.app.snapshots()[0].exact[0].y);  // recomputed alike
+  t.app.remove_snapshot(0);
+  CHECK(t.app.snapshots().empty());
+}

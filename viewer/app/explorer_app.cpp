@@ -4,6 +4,7 @@
 #include <regex>
 
 #include "app/view_commands.h"
+#include "text_quoting.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -337,6 +338,7 @@ void ExplorerApp::build_ui() {
     if (ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT) || ImGui::IsKeyPressed(GLFW_KEY_MINUS))
       params.exposure = std::max(-8.0f, params.exposure - 0.5f);
     if (ImGui::IsKeyPressed(GLFW_KEY_C) && !io.KeyCtrl) show_commands = !show_commands;
+    if (ImGui::IsKeyPressed(GLFW_KEY_B) && !io.KeyCtrl) take_snapshot("");
     if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Z)) io.KeyShift ? redo() : undo();
     if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Y)) redo();
     if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S)) ImGui::OpenPopup("Save session");
@@ -414,6 +416,7 @@ void ExplorerApp::build_ui() {
     ImGui::Text("Ctrl+S      save the session (JSON: the whole view, camera included)");
     ImGui::Text("Ctrl+O      open a session");
     ImGui::Text("C           the commands behind the view, with copy buttons");
+    ImGui::Text("B           snapshot the exact curves (A/B), dimmed beside the live ones");
     ImGui::Text("F1 / H      this help");
     ImGui::Text("R           reset the plots' zoom");
     ImGui::Text("+ / -       exposure up / down half a stop");
@@ -558,7 +561,7 @@ void ExplorerApp::plot_panel() {
   const float footer_h =
       text_height(status_.error.empty() ? "" : status_.error + " (showing the last good result)") +
       text_height(status_line()) + text_height(figure) + text_height(mc_message_) +
-      text_height(shown_ ? shown_->needs : std::string());
+      text_height(shown_ ? shown_->needs : std::string()) + ImGui::GetFrameHeightWithSpacing();
   const float plot_h = std::max(4 * ImGui::GetTextLineHeightWithSpacing(),
                                 ImGui::GetContentRegionAvail().y - footer_h);
   static const std::vector<ui::PlotSeries> none;
@@ -568,15 +571,23 @@ void ExplorerApp::plot_panel() {
     curves.insert(curves.end(), shown_->renderer_reflectance.begin(),
                   shown_->renderer_reflectance.end());
     if (!mc_lit_) curves.insert(curves.end(), mc_series_.begin(), mc_series_.end());
+    for (const Snapshot& snap : snapshots_)
+      for (ui::PlotSeries e : snap.exact) {  // dimmed, dotted, beside the live curves
+        e.colour = (e.colour & 0x00ffffffu) | 0x70000000u;
+        e.dotted = true;
+        curves.push_back(std::move(e));
+      }
   }
+  std::vector<ui::PlotSeries> ratios = shown_ ? shown_->ratio : std::vector<ui::PlotSeries>{};
+  for (ui::PlotSeries& r : snapshot_ratios()) ratios.push_back(std::move(r));
   if (reflectance_view_.log_x != params.log_distance)  // a zoom may not survive the change
     reflectance_view_.auto_fit = ratio_view_.auto_fit = true;
   reflectance_view_.log_x = ratio_view_.log_x = params.log_distance;
   ImGui::BeginGroup();
   ui::draw_plot("reflectance", shown_ ? curves : none, reflectance_view_, plot_w,
                 plot_h * 0.62f, "geodesic distance s (mm)", "R (mm^-2, per unit power)");
-  ui::draw_plot("ratio", shown_ ? shown_->ratio : none, ratio_view_, plot_w, plot_h * 0.38f,
-                "geodesic distance s (mm)", "exact / dipole");
+  ui::draw_plot("ratio", shown_ ? ratios : none, ratio_view_, plot_w, plot_h * 0.38f,
+                "geodesic distance s (mm)", snapshots_.empty() ? "exact / dipole" : "exact / dipole, live / snapshot");
   ImGui::EndGroup();
   if (lit) {
     ImGui::SameLine();
@@ -623,6 +634,15 @@ void ExplorerApp::plot_panel() {
     ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 110, 90, 255));
     ImGui::TextWrapped("%s (showing the last good result)", status_.error.c_str());
     ImGui::PopStyleColor();
+  }
+  if (ImGui::SmallButton("Snapshot (B)")) take_snapshot("");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Keep these exact curves, dimmed, beside the live ones (A/B)");
+  for (std::size_t i = 0; i < snapshots_.size(); ++i) {
+    ImGui::SameLine();
+    ImGui::PushID(int(i));
+    if (ImGui::SmallButton(("x " + snapshots_[i].name).c_str())) remove_snapshot(i);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Remove this snapshot");
+    ImGui::PopID();
   }
   ImGui::TextWrapped("%s", status_line().c_str());
   if (shown_ && !shown_->needs.empty()) ImGui::TextDisabled("%s", shown_->needs.c_str());
@@ -752,10 +772,40 @@ bool ExplorerApp::redo() {
   return true;
 }
 
-std::string ExplorerApp::session_text() const { return session_json(params, &camera_); }
+std::string ExplorerApp::session_text() const {
+  std::string extra;
+  if (!snapshots_.empty()) {
+    extra = "  \"snapshots\": [";
+    for (std::size_t i = 0; i < snapshots_.size(); ++i) {
+      std::string view = session_json(snapshots_[i].params, nullptr);
+      while (!view.empty() && view.back() == '\n') view.pop_back();
+      extra += std::string(i ? "," : "") + "\n    {\"name\": " + json_string(snapshots_[i].name) + ", \"view\": " + view + "}";
+    }
+    extra += "\n  ]";
+  }
+  return session_json(params, &camera_, extra);
+}
 
 void ExplorerApp::apply_session(const Session& session) {
   params = session.params;
+  // The snapshots' curves again, from the views they were taken of (the pencil beam's).
+  snapshots_.clear();
+  for (const auto& [name, view] : session.snapshots) {
+    ComputeRequest r;
+    r.params = view;
+    const ComputeResult result = compute_explorer(r);
+    if (!result.error.empty()) continue;
+    Snapshot snap;
+    snap.name = name;
+    snap.params = view;
+    for (const ui::PlotSeries& s : result.reflectance)
+      if (s.label.rfind("exact", 0) == 0) {
+        ui::PlotSeries e = s;
+        e.label = name + ": " + s.label;
+        snap.exact.push_back(std::move(e));
+      }
+    snapshots_.push_back(std::move(snap));
+  }
   if (session.has_camera) {
     camera_ = session.camera;
     camera_auto_ = false;
@@ -804,6 +854,54 @@ void ExplorerApp::session_popups() {
     if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
+}
+
+bool ExplorerApp::take_snapshot(const std::string& name) {
+  if (!shown_ || shown_->preview) return false;
+  Snapshot snap;
+  snap.name = name.empty() ? std::string(1, char('A' + snapshots_.size() % 26)) : name;
+  snap.params = shown_->params;
+  for (const ui::PlotSeries& s : shown_->reflectance)
+    if (s.label.rfind("exact", 0) == 0) {
+      ui::PlotSeries e = s;
+      e.label = snap.name + ": " + s.label;
+      snap.exact.push_back(std::move(e));
+    }
+  snapshots_.push_back(std::move(snap));
+  return true;
+}
+
+std::vector<ui::PlotSeries> ExplorerApp::snapshot_ratios() const {
+  std::vector<ui::PlotSeries> out;
+  if (!shown_) return out;
+  std::vector<const ui::PlotSeries*> live;
+  for (const ui::PlotSeries& s : shown_->reflectance)
+    if (s.label.rfind("exact", 0) == 0) live.push_back(&s);
+  for (const Snapshot& snap : snapshots_)
+    for (std::size_t c = 0; c < std::min(live.size(), snap.exact.size()); ++c) {
+      const ui::PlotSeries& a = *live[c];
+      const ui::PlotSeries& b = snap.exact[c];
+      ui::PlotSeries r{"live/" + snap.name + " " + a.label.substr(a.label.rfind(' ') + 1),
+                       (a.colour & 0x00ffffffu) | 0x90000000u, false, {}, {}};
+      r.dotted = true;
+      for (std::size_t i = 0; i < a.x.size(); ++i) {
+        // b at a.x[i], linear in s and in log R between b's samples; NaN outside them.
+        const auto hi = std::lower_bound(b.x.begin(), b.x.end(), a.x[i]);
+        double v = NAN;
+        if (hi != b.x.end()) {
+          const std::size_t k = std::size_t(hi - b.x.begin());
+          if (b.x[k] == a.x[i]) v = b.y[k];
+          else if (k > 0 && b.y[k] > 0 && b.y[k - 1] > 0) {
+            const double f = (a.x[i] - b.x[k - 1]) / (b.x[k] - b.x[k - 1]);
+            v = std::exp((1 - f) * std::log(b.y[k - 1]) + f * std::log(b.y[k]));
+          }
+        }
+        r.x.push_back(a.x[i]);
+        r.y.push_back(v > 0 ? a.y[i] / v : NAN);
+      }
+      out.push_back(std::move(r));
+    }
+  return out;
 }
 
 }  // namespace sss

@@ -83,6 +83,19 @@ class ExplorerApp {
   bool undo();
   bool redo();
   std::size_t history_size() const { return history_.size(); }
+  // A/B snapshots (issue #24): the exact curves of a result kept under a name, drawn dimmed
+  // beside the live ones, with live/snapshot in the ratio plot (the snapshot interpolated
+  // log-linearly onto the live distances).
+  struct Snapshot {
+    std::string name;
+    ui::ExplorerParams params;
+    std::vector<ui::PlotSeries> exact;  // per channel
+  };
+  bool take_snapshot(const std::string& name);  // false: nothing full-accuracy shown yet
+  void remove_snapshot(std::size_t i) { if (i < snapshots_.size()) snapshots_.erase(snapshots_.begin() + long(i)); }
+  const std::vector<Snapshot>& snapshots() const { return snapshots_; }
+  // The ratio series live/snapshot for each snapshot and channel (what the plot draws).
+  std::vector<ui::PlotSeries> snapshot_ratios() const;
   // Each frame records the settled parameters; while `dragging` (a slider held) it waits, so
   // that the drag is one step. Public for tests.
   void record_history(bool dragging);
@@ -140,6 +153,7 @@ class ExplorerApp {
   bool requested_lit_ = false;  // the last request asked for the distant light too
   bool requested_env_ = false;  // ... and for the environment
   ui::PlotView bands_view_;
+  std::vector<Snapshot> snapshots_;
   UserMaterials user_materials_ = load_user_materials();
   std::string materials_note_;
   std::vector<ui::ExplorerParams> history_;  // every settled state, oldest first

@@ -169,7 +169,7 @@ Session parse_session(const std::string& text, const std::string& where) {
       "radius_mm", "model", "right_half", "renderer_overlays", "sphere_source", "light_polar_deg",
       "light_azimuth_deg", "environment", "environment_rotation_deg", "tone_map", "specular",
       "roughness", "ellipsoid", "axes_mm", "exposure_stops", "tolerance", "backend", "precision",
-      "device", "show_planar", "log_distance", "log_terminator", "monte_carlo", "camera",
+      "device", "show_planar", "log_distance", "log_terminator", "monte_carlo", "camera", "snapshots",
       // export's own, ignored: what made the files and where they are
       "command", "files", "note", "reflectance_units"};
   for (const auto& [key, child] : tree)
@@ -253,6 +253,16 @@ Session parse_session(const std::string& text, const std::string& where) {
       s.camera.set_orientation(m);
     }
     s.has_camera = true;
+  }
+  if (const auto snapshots = tree.get_child_optional("snapshots")) {
+    for (const auto& [key, snap] : *snapshots) {
+      const std::string name = snap.get<std::string>("name", "");
+      const auto view = snap.get_child_optional("view");
+      if (name.empty() || !view) throw SessionError(where + ": field 'snapshots': each needs a name and a view");
+      std::ostringstream text;
+      pt::write_json(text, *view);
+      s.snapshots.push_back({name, parse_session(text.str(), where + ": snapshot '" + name + "'").params});
+    }
   }
   // The preset is kept only while its coefficients and η are the material's.
   if (p.material >= 0) {

@@ -7,6 +7,8 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "explorer_params.h"
 #include "gl/sphere_camera.h"
@@ -23,6 +25,8 @@ struct Session {
   ui::ExplorerParams params;
   gl::SphereCamera camera;
   bool has_camera = false;
+  // A/B snapshots (name, the view they were taken of): the window recomputes their curves.
+  std::vector<std::pair<std::string, ui::ExplorerParams>> snapshots;
 };
 
 // The JSON text of a session; `extra` (already-formatted `"key": value` lines, each ending
