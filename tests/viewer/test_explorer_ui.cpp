@@ -995,3 +995,17 @@ TEST_CASE("A/B snapshots: an unchanged view has ratio 1, a change shows, the ses
   t.app.remove_snapshot(0);
   CHECK(t.app.snapshots().empty());
 }
+
+TEST_CASE("A/B: the split sphere as live | snapshot", "[viewer][ui][session]") {
+  Harness t;
+  const auto plain = t.frames(3);
+  REQUIRE(t.app.take_snapshot("A"));
+  t.app.sphere_against_snapshot = true;
+  const auto same = t.frames(2);
+  // The right half now shows the snapshot's exact solution, the view unchanged: the halves
+  // mirror each other, unlike exact | dipole.
+  CHECK(mean_abs_difference(plain, same, t.w, 10, t.h - 250, 280, t.h - 10) > 0.5);
+  t.app.params.radius_mm = 30;
+  const auto moved = t.frames(3);
+  CHECK(mean_abs_difference(same, moved, t.w, 10, t.h - 250, 280, t.h - 10) > 0.5);
+}

@@ -27,6 +27,9 @@
 
 namespace sss {
 
+SphereTable live_against_snapshot(const SphereTable& live, const SphereTable& snap);  // below
+
+
 namespace {
 
 // The pencil beam's default framing: the cap where the glow is at least this fraction of
@@ -606,6 +609,12 @@ void ExplorerApp::plot_panel() {
     std::vector<ui::PlotSeries> terminator_curves;
     if (ready) {
       terminator_curves = shown_->terminator;
+      for (const Snapshot& snap : snapshots_)
+        for (ui::PlotSeries e : snap.terminator) {
+          e.colour = (e.colour & 0x00ffffffu) | 0x70000000u;
+          e.dotted = true;
+          terminator_curves.push_back(std::move(e));
+        }
       terminator_curves.insert(terminator_curves.end(), shown_->renderer_terminator.begin(),
                                shown_->renderer_terminator.end());
       if (mc_lit_) terminator_curves.insert(terminator_curves.end(), mc_series_.begin(), mc_series_.end());
@@ -637,10 +646,17 @@ void ExplorerApp::plot_panel() {
   }
   if (ImGui::SmallButton("Snapshot (B)")) take_snapshot("");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Keep these exact curves, dimmed, beside the live ones (A/B)");
+  if (!snapshots_.empty()) {
+    ImGui::SameLine();
+    if (ImGui::Checkbox("sphere: live | last snapshot", &sphere_against_snapshot)) uploaded_ = false;
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("The split sphere's right half shows the last snapshot's exact solution\n"
+                        "(pencil beam) instead of the dipole");
+  }
   for (std::size_t i = 0; i < snapshots_.size(); ++i) {
     ImGui::SameLine();
     ImGui::PushID(int(i));
-    if (ImGui::SmallButton(("x " + snapshots_[i].name).c_str())) remove_snapshot(i);
+    if (ImGui::SmallButton(("x " + snapshots_[i].name).c_str())) remove_snapshot(i), uploaded_ = false;
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Remove this snapshot");
     ImGui::PopID();
   }
@@ -684,7 +700,8 @@ void ExplorerApp::render(int fb_width, int fb_height) {
   const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
   if (shown_ && shown_->has_sphere && sphere_rect_[2] > 8 && sphere_rect_[3] > 8) {
     if (!uploaded_) {
-      sphere_.upload(shown_->table);
+      const bool against = sphere_against_snapshot && !snapshots_.empty() && snapshots_.back().table.samples > 1;
+      sphere_.upload(against ? live_against_snapshot(shown_->table, snapshots_.back().table) : shown_->table);
       if (shown_->has_lit) sphere_.upload(shown_->lit_table);
       if (shown_->has_environment) sphere_.upload(shown_->environment);
       uploaded_ = true;
@@ -804,6 +821,7 @@ void ExplorerApp::apply_session(const Session& session) {
         e.label = name + ": " + s.label;
         snap.exact.push_back(std::move(e));
       }
+    snap.table = result.table;
     snapshots_.push_back(std::move(snap));
   }
   if (session.has_camera) {
@@ -867,8 +885,34 @@ bool ExplorerApp::take_snapshot(const std::string& name) {
       e.label = snap.name + ": " + s.label;
       snap.exact.push_back(std::move(e));
     }
+  for (const ui::PlotSeries& s : shown_->terminator)
+    if (s.label.rfind("exact", 0) == 0) {
+      ui::PlotSeries e = s;
+      e.label = snap.name + ": " + s.label;
+      snap.terminator.push_back(std::move(e));
+    }
+  snap.table = shown_->table;
   snapshots_.push_back(std::move(snap));
+  uploaded_ = false;
   return true;
+}
+
+// The live pencil table with the snapshot's exact values on its right half, resampled onto
+// the live samples (θ = θ_max t², linear in t) and normalised to the brighter of the two.
+SphereTable live_against_snapshot(const SphereTable& live, const SphereTable& snap) {
+  SphereTable t = live;
+  const std::size_t n = live.samples, m = snap.samples;
+  if (n < 2 || m < 2) return t;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double theta = live.theta_max_rad * std::pow(double(i) / double(n - 1), 2);
+    const double u = std::sqrt(std::min(1.0, theta / snap.theta_max_rad)) * double(m - 1);
+    const std::size_t k = std::min(m - 2, std::size_t(u));
+    const double f = u - double(k);
+    for (int c = 0; c < 3; ++c)
+      t.dipole_rgb[3 * i + c] = float((1 - f) * snap.exact_rgb[3 * k + c] + f * snap.exact_rgb[3 * (k + 1) + c]);
+  }
+  t.peak_luminance = std::max(live.peak_luminance, snap.peak_luminance);
+  return t;
 }
 
 std::vector<ui::PlotSeries> ExplorerApp::snapshot_ratios() const {

@@ -90,9 +90,16 @@ class ExplorerApp {
     std::string name;
     ui::ExplorerParams params;
     std::vector<ui::PlotSeries> exact;  // per channel
+    std::vector<ui::PlotSeries> terminator;  // the lit exact curves, when the light was on
+    SphereTable table;                  // the pencil beam's, for the sphere's right half
   };
+  // The split sphere as live | the last snapshot (pencil beam) instead of exact | dipole.
+  bool sphere_against_snapshot = false;
   bool take_snapshot(const std::string& name);  // false: nothing full-accuracy shown yet
-  void remove_snapshot(std::size_t i) { if (i < snapshots_.size()) snapshots_.erase(snapshots_.begin() + long(i)); }
+  void remove_snapshot(std::size_t i) {
+    if (i < snapshots_.size()) snapshots_.erase(snapshots_.begin() + long(i));
+    uploaded_ = false;
+  }
   const std::vector<Snapshot>& snapshots() const { return snapshots_; }
   // The ratio series live/snapshot for each snapshot and channel (what the plot draws).
   std::vector<ui::PlotSeries> snapshot_ratios() const;
