@@ -72,4 +72,18 @@ ShapeLitTable make_shape_lit_table(const std::vector<Medium>& rgb, const SphereM
   return t;
 }
 
+ShapePencilTable ellipsoid_pencil_table(const std::vector<Medium>& rgb, const SphereModel& model,
+                                        const Ellipsoid& e) {
+  double shortest = INFINITY;
+  for (double phi : {0.0, M_PI / 4, M_PI / 2}) shortest = std::min(shortest, section_arc_length(e, phi, M_PI / 2));
+  return make_shape_pencil_table(rgb, model, std::min(shortest, 30.0), 1.02 * std::max(e.kappa1(), e.kappa2()));
+}
+
+ShapeLitTable ellipsoid_lit_table(const std::vector<Medium>& rgb, const SphereModel& model,
+                                  const Ellipsoid& e) {
+  const double kappa_max = std::max({e.a / (e.b * e.b), e.a / (e.c * e.c), e.b / (e.a * e.a),
+                                     e.b / (e.c * e.c), e.c / (e.a * e.a), e.c / (e.b * e.b)});
+  return make_shape_lit_table(rgb, model, 1.02 * kappa_max);
+}
+
 }  // namespace sss

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "medium.h"
+#include "monte_carlo_ellipsoid.h"
 #include "sphere/curvature_correction.h"
 #include "sphere/sphere_model.h"
 
@@ -37,5 +38,14 @@ struct ShapeLitTable {
 ShapeLitTable make_shape_lit_table(const std::vector<Medium>& rgb, const SphereModel& model,
                                    double max_curvature_per_mm, std::size_t angles = 181,
                                    std::size_t curvatures = 33);
+
+// The tables an ellipsoid (semi-axes in mm) needs, in the ranges its view covers: the
+// pencil's to the shortest half section through the pole (at most 30 mm) and the pole's
+// larger principal curvature; the light's to the largest normal curvature anywhere on it
+// (at an axis tip, p/q² for semi-axes p ≠ q), each with 2 % to spare.
+ShapePencilTable ellipsoid_pencil_table(const std::vector<Medium>& rgb, const SphereModel& model,
+                                        const Ellipsoid& shape);
+ShapeLitTable ellipsoid_lit_table(const std::vector<Medium>& rgb, const SphereModel& model,
+                                  const Ellipsoid& shape);
 
 }  // namespace sss

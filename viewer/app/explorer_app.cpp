@@ -704,6 +704,10 @@ void ExplorerApp::render(int fb_width, int fb_height) {
       sphere_.upload(against ? live_against_snapshot(shown_->table, snapshots_.back().table) : shown_->table);
       if (shown_->has_lit) sphere_.upload(shown_->lit_table);
       if (shown_->has_environment) sphere_.upload(shown_->environment);
+      if (shown_->has_shape) {
+        if (shown_->shape_pencil.distances > 0) sphere_.upload(shown_->shape_pencil);
+        if (shown_->shape_lit.angles > 0) sphere_.upload(shown_->shape_lit);
+      }
       uploaded_ = true;
     }
     gl.Disable(GL_BLEND);
@@ -722,10 +726,9 @@ void ExplorerApp::render(int fb_width, int fb_height) {
     if (shown_->has_shape && params.ellipsoid && !environment_shown()) {
       const double axes[3] = {shown_->params.axes_mm[0], shown_->params.axes_mm[1], shown_->params.axes_mm[2]};
       if (lit_shown() && shown_->shape_lit.angles > 0)
-        sphere_.draw_ellipsoid_lit(v[0], v[1], v[2], v[3], params.exposure, axes, shown_->shape_lit,
-                                   light_direction());
+        sphere_.draw_ellipsoid_lit(v[0], v[1], v[2], v[3], params.exposure, axes, light_direction());
       else if (!lit_shown() && shown_->shape_pencil.distances > 0)
-        sphere_.draw_ellipsoid(v[0], v[1], v[2], v[3], params.exposure, axes, shown_->shape_pencil);
+        sphere_.draw_ellipsoid(v[0], v[1], v[2], v[3], params.exposure, axes);
     } else if (environment_shown()) {
       gl::Specular layer;
       layer.on = params.specular;

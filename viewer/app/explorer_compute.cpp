@@ -84,9 +84,8 @@ void lit_series(bool rgb, const SphereModel& model, ComputeResult& r) {
   }
 }
 
-// The ellipsoid's tables: the planar profile and the curvature correction to the pencil
-// beam's shortest half section (at most 30 mm), and with the light the lit sphere over
-// (γ, κ) to the largest normal curvature anywhere on it; the model single scattering aside.
+// The ellipsoid's tables (shape_table.h), with the light's only when asked for; the model
+// single scattering aside.
 void shape_view(const std::vector<Medium>& media, const ui::ExplorerParams& p, bool lit,
                 ComputeResult& r) {
   std::vector<Medium> rgb = media;
@@ -94,15 +93,8 @@ void shape_view(const std::vector<Medium>& media, const ui::ExplorerParams& p, b
   SphereModel model = p.model;
   model.single_scattering = false;
   const Ellipsoid e{p.axes_mm[0], p.axes_mm[1], p.axes_mm[2]};
-  double shortest = INFINITY;
-  for (double phi : {0.0, M_PI / 4, M_PI / 2}) shortest = std::min(shortest, section_arc_length(e, phi, M_PI / 2));
-  r.shape_pencil = make_shape_pencil_table(rgb, model, std::min(shortest, 30.0),
-                                           1.02 * std::max(e.kappa1(), e.kappa2()));
-  if (lit) {
-    const double kappa_max = 1.02 * std::max({e.a / (e.b * e.b), e.a / (e.c * e.c), e.b / (e.a * e.a),
-                                              e.b / (e.c * e.c), e.c / (e.a * e.a), e.c / (e.b * e.b)});
-    r.shape_lit = make_shape_lit_table(rgb, model, kappa_max);
-  }
+  r.shape_pencil = ellipsoid_pencil_table(rgb, model, e);
+  if (lit) r.shape_lit = ellipsoid_lit_table(rgb, model, e);
 }
 
 // The environment view: the shading the renderer draws, and β_l(R0)/β_l(∞) against l per

@@ -506,21 +506,15 @@ int run_render(const std::vector<std::string>& given, std::ostream& out, std::os
         if (!preset) throw UsageError("--model: '" + *m + "' is not one of paper, best");
         model = preset_model(*preset);
       }
-      // The largest normal curvature anywhere: at an axis tip, p/q² for semi-axes p ≠ q.
-      const double kappa_max = 1.02 * std::max({e.a / (e.b * e.b), e.a / (e.c * e.c), e.b / (e.a * e.a),
-                                                e.b / (e.c * e.c), e.c / (e.a * e.a), e.c / (e.b * e.b)});
       Image image;
       std::ostringstream details;
       if (sc.light_polar_deg) {
-        const ShapeLitTable lit = make_shape_lit_table(sc.rgb, model, kappa_max);
+        const ShapeLitTable lit = ellipsoid_lit_table(sc.rgb, model, e);
         image = render_ellipsoid_headless(axes, nullptr, &lit, int(sc.width), int(sc.height),
                                           float(sc.exposure), *sc.light_polar_deg);
         details << "a distant light " << format_number(*sc.light_polar_deg) << " deg from the view";
       } else {
-        double shortest = INFINITY;
-        for (double phi : {0.0, M_PI / 4, M_PI / 2}) shortest = std::min(shortest, section_arc_length(e, phi, M_PI / 2));
-        const ShapePencilTable pencil =
-            make_shape_pencil_table(sc.rgb, model, std::min(shortest, 30.0), 1.02 * std::max(e.kappa1(), e.kappa2()));
+        const ShapePencilTable pencil = ellipsoid_pencil_table(sc.rgb, model, e);
         image = render_ellipsoid_headless(axes, &pencil, nullptr, int(sc.width), int(sc.height),
                                           float(sc.exposure), -1);
         details << "the pencil beam at the pole, the near half shown to s = "

@@ -324,7 +324,8 @@ bool SphereRenderer::init(const Api& api, std::string* error) {
   u_env_eta_ = api.GetUniformLocation(env_program_, "eta");
   env_texture_ = make_texture(api);
   env_lit_texture_ = make_texture(api);
-  shape_texture_ = make_texture(api);
+  shape_pencil_texture_ = make_texture(api);
+  shape_lit_texture_ = make_texture(api);
   u_samples_ = api.GetUniformLocation(pencil_program_, "samples");
   u_hemispheres_ = api.GetUniformLocation(pencil_program_, "hemispheres");
   u_head_on_ = api.GetUniformLocation(pencil_program_, "head_on");
@@ -445,48 +446,55 @@ void SphereRenderer::draw_environment(int x, int y, int width, int height, float
   finish();
 }
 
-void SphereRenderer::draw_ellipsoid(int x, int y, int width, int height, float exposure,
-                                    const double axes_mm[3], const ShapePencilTable& table) const {
-  const Api& gl = *api_;
-  std::vector<float> texels(table.plane_rgb);
-  texels.insert(texels.end(), table.correction_rgb.begin(), table.correction_rgb.end());
-  gl.BindTexture(GL_TEXTURE_2D, shape_texture_);
+namespace {
+
+void upload_rgb_table(const Api& gl, GLuint texture, int width, int height, const float* rgb) {
+  gl.BindTexture(GL_TEXTURE_2D, texture);
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, int(table.distances), int(table.curvatures + 1), 0,
-                GL_RGB, GL_FLOAT, texels.data());
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, width, height, 0, GL_RGB, GL_FLOAT, rgb);
   set_texture_parameters(gl, GL_LINEAR);
-  begin(shape_program_, shape_, shape_texture_, x, y, width, height, exposure,
-        table.peak_luminance > 0 ? table.peak_luminance : 1, SphereCamera{});
+}
+
+}  // namespace
+
+void SphereRenderer::upload(const ShapePencilTable& table) {
+  std::vector<float> texels(table.plane_rgb);  // row 0 R_plane, rows 1..K C(s, κ_j)
+  texels.insert(texels.end(), table.correction_rgb.begin(), table.correction_rgb.end());
+  upload_rgb_table(*api_, shape_pencil_texture_, int(table.distances), int(table.curvatures + 1), texels.data());
+  shape_pencil_ = {int(table.distances), int(table.curvatures), table.max_distance_mm,
+                   table.max_curvature_per_mm, table.peak_luminance > 0 ? table.peak_luminance : 1};
+}
+
+void SphereRenderer::upload(const ShapeLitTable& table) {
+  upload_rgb_table(*api_, shape_lit_texture_, int(table.angles), int(table.curvatures), table.rgb.data());
+  shape_lit_ = {int(table.angles), int(table.curvatures), 0, table.max_curvature_per_mm,
+                table.peak_luminance > 0 ? table.peak_luminance : 1};
+}
+
+void SphereRenderer::draw_shape(GLuint texture, const ShapeUniforms& u, int mode, int x, int y,
+                                int width, int height, float exposure, const double axes_mm[3],
+                                const Vec3& light) const {
+  begin(shape_program_, shape_, texture, x, y, width, height, exposure, u.peak, SphereCamera{});
+  const Api& gl = *api_;
   const GLuint p = shape_program_;
   gl.Uniform3f(gl.GetUniformLocation(p, "axes"), float(axes_mm[0]), float(axes_mm[1]), float(axes_mm[2]));
-  gl.Uniform1i(gl.GetUniformLocation(p, "mode"), 0);
-  gl.Uniform1i(gl.GetUniformLocation(p, "columns"), int(table.distances));
-  gl.Uniform1i(gl.GetUniformLocation(p, "rows"), int(table.curvatures));
-  gl.Uniform1f(gl.GetUniformLocation(p, "s_max"), float(table.max_distance_mm));
-  gl.Uniform1f(gl.GetUniformLocation(p, "k_max"), float(table.max_curvature_per_mm));
+  gl.Uniform1i(gl.GetUniformLocation(p, "mode"), mode);
+  gl.Uniform1i(gl.GetUniformLocation(p, "columns"), u.columns);
+  gl.Uniform1i(gl.GetUniformLocation(p, "rows"), u.rows);
+  gl.Uniform1f(gl.GetUniformLocation(p, "s_max"), float(u.s_max));
+  gl.Uniform1f(gl.GetUniformLocation(p, "k_max"), float(u.k_max));
+  gl.Uniform3f(gl.GetUniformLocation(p, "light"), float(light.x), float(light.y), float(light.z));
   finish();
 }
 
+void SphereRenderer::draw_ellipsoid(int x, int y, int width, int height, float exposure,
+                                    const double axes_mm[3]) const {
+  draw_shape(shape_pencil_texture_, shape_pencil_, 0, x, y, width, height, exposure, axes_mm, {0, 0, 1});
+}
+
 void SphereRenderer::draw_ellipsoid_lit(int x, int y, int width, int height, float exposure,
-                                        const double axes_mm[3], const ShapeLitTable& table,
-                                        const Vec3& towards_light) const {
-  const Api& gl = *api_;
-  gl.BindTexture(GL_TEXTURE_2D, shape_texture_);
-  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, int(table.angles), int(table.curvatures), 0, GL_RGB,
-                GL_FLOAT, table.rgb.data());
-  set_texture_parameters(gl, GL_LINEAR);
-  begin(shape_program_, shape_, shape_texture_, x, y, width, height, exposure,
-        table.peak_luminance > 0 ? table.peak_luminance : 1, SphereCamera{});
-  const GLuint p = shape_program_;
-  gl.Uniform3f(gl.GetUniformLocation(p, "axes"), float(axes_mm[0]), float(axes_mm[1]), float(axes_mm[2]));
-  gl.Uniform1i(gl.GetUniformLocation(p, "mode"), 1);
-  gl.Uniform1i(gl.GetUniformLocation(p, "columns"), int(table.angles));
-  gl.Uniform1i(gl.GetUniformLocation(p, "rows"), int(table.curvatures));
-  gl.Uniform1f(gl.GetUniformLocation(p, "k_max"), float(table.max_curvature_per_mm));
-  gl.Uniform3f(gl.GetUniformLocation(p, "light"), float(towards_light.x), float(towards_light.y),
-               float(towards_light.z));
-  finish();
+                                        const double axes_mm[3], const Vec3& towards_light) const {
+  draw_shape(shape_lit_texture_, shape_lit_, 1, x, y, width, height, exposure, axes_mm, towards_light);
 }
 
 void SphereRenderer::upload(const LitTable& table) {
@@ -551,12 +559,14 @@ void SphereRenderer::draw_lit(int x, int y, int width, int height, float exposur
 
 void SphereRenderer::destroy() {
   if (!api_) return;
-  for (GLuint* texture : {&pencil_texture_, &lit_texture_, &env_texture_, &env_lit_texture_, &shape_texture_})
+  for (GLuint* texture : {&pencil_texture_, &lit_texture_, &env_texture_, &env_lit_texture_, &shape_pencil_texture_,
+                          &shape_lit_texture_})
     if (*texture) api_->DeleteTextures(1, texture);
   if (vao_) api_->DeleteVertexArrays(1, &vao_);
   for (GLuint* program : {&pencil_program_, &lit_program_, &env_program_, &shape_program_})
     if (*program) api_->DeleteProgram(*program);
-  pencil_texture_ = lit_texture_ = env_texture_ = env_lit_texture_ = shape_texture_ = vao_ = 0;
+  pencil_texture_ = lit_texture_ = env_texture_ = env_lit_texture_ = vao_ = 0;
+  shape_pencil_texture_ = shape_lit_texture_ = 0;
   pencil_program_ = lit_program_ = env_program_ = shape_program_ = 0;
 }
 

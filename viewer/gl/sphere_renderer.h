@@ -59,13 +59,14 @@ class SphereRenderer {
   void set_tone_map(ToneMap t) { tone_ = t; }
   // An ellipsoid of semi-axes A, B, C (mm) seen along −z (issue #23), left half the
   // curvature-aware profile, right half the planar one: under the pencil beam at the pole,
-  // and under a distant light (towards_light in world coordinates). The tables are uploaded
-  // by each call.
-  void draw_ellipsoid(int x, int y, int width, int height, float exposure, const double axes_mm[3],
-                      const ShapePencilTable& table) const;
+  // and under a distant light (towards_light in world coordinates). Each table is uploaded
+  // once; a draw sets uniforms only.
+  void upload(const ShapePencilTable& table);
+  void upload(const ShapeLitTable& table);
+  void draw_ellipsoid(int x, int y, int width, int height, float exposure,
+                      const double axes_mm[3]) const;
   void draw_ellipsoid_lit(int x, int y, int width, int height, float exposure,
-                          const double axes_mm[3], const ShapeLitTable& table,
-                          const Vec3& towards_light) const;
+                          const double axes_mm[3], const Vec3& towards_light) const;
   void destroy();
   ~SphereRenderer() { destroy(); }
 
@@ -100,8 +101,16 @@ class SphereRenderer {
   int env_lmax_ = 0, env_diffuse_lmax_ = 0, env_lit_samples_ = 0;
   std::vector<EnvironmentSun> env_suns_;
   ToneMap tone_ = ToneMap::drago;
-  GLuint shape_program_ = 0, shape_texture_ = 0;
+  // The shape's two tables and what its draws need of them.
+  struct ShapeUniforms {
+    int columns = 0, rows = 0;
+    double s_max = 0, k_max = 0, peak = 1;
+  };
+  void draw_shape(GLuint texture, const ShapeUniforms& u, int mode, int x, int y, int width,
+                  int height, float exposure, const double axes_mm[3], const Vec3& light) const;
+  GLuint shape_program_ = 0, shape_pencil_texture_ = 0, shape_lit_texture_ = 0;
   ViewUniforms shape_;
+  ShapeUniforms shape_pencil_, shape_lit_;
 };
 
 }  // namespace sss::gl

@@ -78,11 +78,14 @@ Image render_ellipsoid_headless(const double axes_mm[3], const ShapePencilTable*
                                 const ShapeLitTable* lit, int width, int height, float exposure,
                                 double light_polar_deg) {
   return render_with(width, height, [&](const gl::Api&, gl::SphereRenderer& renderer) {
-    if (lit)
-      renderer.draw_ellipsoid_lit(0, 0, width, height, exposure, axes_mm, *lit,
+    if (lit) {
+      renderer.upload(*lit);
+      renderer.draw_ellipsoid_lit(0, 0, width, height, exposure, axes_mm,
                                   gl::light_direction(light_polar_deg, 0.0));
-    else
-      renderer.draw_ellipsoid(0, 0, width, height, exposure, axes_mm, *pencil);
+    } else {
+      renderer.upload(*pencil);
+      renderer.draw_ellipsoid(0, 0, width, height, exposure, axes_mm);
+    }
   });
 }
 
