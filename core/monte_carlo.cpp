@@ -1,13 +1,12 @@
 #include "monte_carlo.h"
 
+#include "mc_chunks.h"
+
 #include "numerics/quadrature.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <mutex>
-#include <map>
-#include <thread>
 
 #include "lighting/distant_light.h"
 #include "numerics/quadrature.h"
@@ -312,43 +311,16 @@ McTally mc_run_cpu(const McOptions& o, const McProgress& progress,
   validate(o);
   const sss_mc_setup setup = mc_setup(o);
   const McRings rings = mc_rings(o);
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  // Photons in chunks, each tallied on its own in photon order and merged into the total in
-  // chunk order: the sums, hence every bit of the result, are the same for any number of
-  // threads and any timing (only chunks finished out of order wait, a few per thread).
-  constexpr std::uint64_t kChunk = 4096;  // photons per claim: progress and balance
-  std::atomic<std::uint64_t> next{0}, done{0};
-  std::mutex merge_mutex;
-  std::map<std::uint64_t, McTally> finished;  // chunks waiting for an earlier one
-  std::uint64_t next_merge = 0;
-  McTally total;
-  total.resize(o.batches, rings.inner_mm.size());
-  auto work = [&] {
-    for (;;) {
-      if (cancel && cancel->load(std::memory_order_relaxed)) break;
-      const std::uint64_t begin = next.fetch_add(kChunk);
-      if (begin >= o.photons) break;
-      const std::uint64_t end = std::min(o.photons, begin + kChunk);
-      McTally chunk;
-      chunk.resize(o.batches, rings.inner_mm.size());
-      for (std::uint64_t i = begin; i < end; ++i) {
-        const std::uint64_t id = o.first_photon + i;
-        chunk.add(sss_mc_trace(&setup, id), id, rings);
-      }
-      const std::uint64_t now = done.fetch_add(end - begin) + (end - begin);
-      std::lock_guard<std::mutex> lock(merge_mutex);
-      finished.emplace(begin / kChunk, std::move(chunk));
-      for (auto first = finished.begin(); first != finished.end() && first->first == next_merge;
-           first = finished.erase(first), ++next_merge)
-        total.merge(first->second);
-      if (progress) progress(now, o.photons);
+  McTally empty;
+  empty.resize(o.batches, rings.inner_mm.size());
+  McTally total = empty;
+  tally_in_chunks(o.photons, empty, total, [&](McTally& chunk, std::uint64_t begin,
+                                               std::uint64_t end) {
+    for (std::uint64_t i = begin; i < end; ++i) {
+      const std::uint64_t id = o.first_photon + i;
+      chunk.add(sss_mc_trace(&setup, id), id, rings);
     }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned k = 1; k < threads; ++k) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (cancel && cancel->load()) throw Cancelled();
+  }, progress, cancel);
   return total;
 }
 

@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
-#include <thread>
 
 #include "lighting/distant_light.h"
+#include "mc_chunks.h"
 #include "numerics/quadrature.h"
 #include "sphere/first_order_curvature.h"
 #include "parameter_error.h"
@@ -242,38 +240,13 @@ McEllipsoidResult mc_ellipsoid_cpu(const McEllipsoidOptions& o, const McProgress
                                    const std::atomic<bool>* cancel) {
   EllipsoidTally total(o);
   const sss_mc_setup setup = total.setup();
-  const McOptions& walk = o.walk;
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  constexpr std::uint64_t kChunk = 4096;
-  std::atomic<std::uint64_t> next{0}, done{0};
-  std::mutex mutex;
-  std::map<std::uint64_t, EllipsoidTally> finished;  // chunks merged in photon order
-  std::uint64_t next_merge = 0;
-  auto work = [&] {
-    for (;;) {
-      if (cancel && cancel->load(std::memory_order_relaxed)) break;
-      const std::uint64_t begin = next.fetch_add(kChunk);
-      if (begin >= walk.photons) break;
-      const std::uint64_t end = std::min(walk.photons, begin + kChunk);
-      EllipsoidTally chunk = total.empty_copy();
-      for (std::uint64_t i = begin; i < end; ++i) {
-        const std::uint64_t id = walk.first_photon + i;
-        chunk.add(sss_mc_trace(&setup, id), id);
-      }
-      const std::uint64_t now = done.fetch_add(end - begin) + (end - begin);
-      std::lock_guard<std::mutex> lock(mutex);
-      finished.emplace(begin / kChunk, std::move(chunk));
-      for (auto first = finished.begin(); first != finished.end() && first->first == next_merge;
-           first = finished.erase(first), ++next_merge)
-        total.merge(first->second);
-      if (progress) progress(now, walk.photons);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned k = 1; k < threads; ++k) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (cancel && cancel->load()) throw Cancelled();
+  tally_in_chunks(o.walk.photons, total.empty_copy(), total,
+                  [&](EllipsoidTally& chunk, std::uint64_t begin, std::uint64_t end) {
+                    for (std::uint64_t i = begin; i < end; ++i) {
+                      const std::uint64_t id = o.walk.first_photon + i;
+                      chunk.add(sss_mc_trace(&setup, id), id);
+                    }
+                  }, progress, cancel);
   return total.result();
 }
 

@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
-#include <thread>
 
 #include "lighting/spherical_harmonics.h"
+#include "mc_chunks.h"
 #include "parameter_error.h"
 #include "sphere_series.h"  // Cancelled
 
@@ -147,57 +145,31 @@ McEnvironmentResult mc_environment_cpu(const McEnvironmentOptions& options,
   const sss_mc_setup setup = mc_setup(walk);
   const std::size_t w = options.width, h = options.height, patches = w * h;
   const double radius = walk.radius_mm;
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  constexpr std::uint64_t kChunk = 4096;
-  std::atomic<std::uint64_t> next{0}, done{0};
-  std::mutex mutex;
-  Tally total;
-  total.resize(walk.batches, patches);
-  // Chunks merge in photon order (as mc_run_cpu): every bit of the result is the same for
-  // any number of threads.
-  std::map<std::uint64_t, Tally> finished;
-  std::uint64_t next_merge = 0;
-  auto work = [&] {
+  Tally empty;
+  empty.resize(walk.batches, patches);
+  Tally total = empty;
+  tally_in_chunks(walk.photons, empty, total, [&](Tally& chunk, std::uint64_t begin,
+                                                  std::uint64_t end) {
     std::vector<double> y;
-    for (;;) {
-      Tally chunk;
-      if (cancel && cancel->load(std::memory_order_relaxed)) break;
-      const std::uint64_t begin = next.fetch_add(kChunk);
-      if (begin >= walk.photons) break;
-      const std::uint64_t end = std::min(walk.photons, begin + kChunk);
-      chunk.resize(walk.batches, patches);
-      for (std::uint64_t i = begin; i < end; ++i) {
-        const std::uint64_t id = walk.first_photon + i;
-        const sss_mc_photon p = sss_mc_trace(&setup, id);
-        sss_rng r;  // the environment's own stream: the walk's draws are untouched
-        sss_rng_init(&r, id, setup.seed_lo ^ 0x9E3779B9u, setup.seed_hi ^ 0x7F4A7C15u);
-        const Drawn d = draw(sampler, &r, y);
-        const std::size_t b = id % std::uint64_t(walk.batches);
-        ++chunk.photons[b];
-        const double weight = d.factor * p.exit_weight;
-        chunk.reflected[b] += weight;
-        if (p.exit_distance < 0 || p.exit_weight == 0) continue;
-        const Vec n = turn(d.omega, p.exit_distance / radius, 2 * M_PI * sss_uniform(&r));
-        const double theta = std::acos(std::clamp(n.z, -1.0, 1.0));
-        double phi = std::atan2(n.y, n.x);
-        const std::size_t j = std::min(h - 1, std::size_t(theta / M_PI * double(h)));
-        const std::size_t col = std::min(w - 1, std::size_t((phi + M_PI) / (2 * M_PI) * double(w)));
-        chunk.patch[b][j * w + col] += weight;
-      }
-      const std::uint64_t now = done.fetch_add(end - begin) + (end - begin);
-      std::lock_guard<std::mutex> lock(mutex);
-      finished.emplace(begin / kChunk, std::move(chunk));
-      for (auto first = finished.begin(); first != finished.end() && first->first == next_merge;
-           first = finished.erase(first), ++next_merge)
-        total.merge(first->second);
-      if (progress) progress(now, walk.photons);
+    for (std::uint64_t i = begin; i < end; ++i) {
+      const std::uint64_t id = walk.first_photon + i;
+      const sss_mc_photon p = sss_mc_trace(&setup, id);
+      sss_rng r;  // the environment's own stream: the walk's draws are untouched
+      sss_rng_init(&r, id, setup.seed_lo ^ 0x9E3779B9u, setup.seed_hi ^ 0x7F4A7C15u);
+      const Drawn d = draw(sampler, &r, y);
+      const std::size_t b = id % std::uint64_t(walk.batches);
+      ++chunk.photons[b];
+      const double weight = d.factor * p.exit_weight;
+      chunk.reflected[b] += weight;
+      if (p.exit_distance < 0 || p.exit_weight == 0) continue;
+      const Vec n = turn(d.omega, p.exit_distance / radius, 2 * M_PI * sss_uniform(&r));
+      const double theta = std::acos(std::clamp(n.z, -1.0, 1.0));
+      const double phi = std::atan2(n.y, n.x);
+      const std::size_t j = std::min(h - 1, std::size_t(theta / M_PI * double(h)));
+      const std::size_t col = std::min(w - 1, std::size_t((phi + M_PI) / (2 * M_PI) * double(w)));
+      chunk.patch[b][j * w + col] += weight;
     }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned k = 1; k < threads; ++k) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (cancel && cancel->load()) throw Cancelled();
+  }, progress, cancel);
 
   McEnvironmentResult out;
   out.power = M_PI * radius * radius * sampler.total;
