@@ -1,5 +1,6 @@
 #include "command_tables.h"
 
+#include "monte_carlo.h"
 #include "parameter_error.h"
 
 #include <algorithm>
@@ -195,6 +196,25 @@ int run_table_command(const std::string& command, const char* help,
     err << "sss-explorer " << command << ": cannot write the output\n";
     return 1;
   });
+}
+
+void add_mc_columns(CommandTable& table, const std::string& suffix,
+                    const std::vector<McEstimate>& estimates, bool nan_empty) {
+  std::vector<double> values, errors;
+  for (const McEstimate& e : estimates) {
+    values.push_back(e.value);
+    errors.push_back(e.standard_error);
+  }
+  table.add_numbers("mc" + suffix, std::move(values), nan_empty);
+  table.add_numbers("mc_stderr" + suffix, std::move(errors), nan_empty);
+}
+
+void add_mc_timing(CommandTable& table, const std::string& ran_on, double seconds,
+                   std::uint64_t photons) {
+  char text[160];
+  std::snprintf(text, sizeof text, "%.4g s, %.4g photons/s", seconds, double(photons) / seconds);
+  table.add("timing", ran_on + ": " + text,
+            {{"seconds", seconds}, {"photons_per_second", double(photons) / seconds}});
 }
 
 }  // namespace sss::cli

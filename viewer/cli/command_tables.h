@@ -18,6 +18,10 @@
 #include "agreement_text.h"
 #include "command_support.h"
 
+namespace sss {
+struct McEstimate;
+}
+
 namespace sss::cli {
 
 class Arguments;
@@ -54,6 +58,13 @@ struct CommandTable {
   void add_numbers(std::string name, std::vector<double> values, bool nan_empty = false);
   void add_texts(std::string name, std::vector<std::string> values);
 };
+
+// The Monte Carlo commands' columns mc<suffix> and mc_stderr<suffix> (values and standard
+// errors of `estimates`), and their '# timing:' line ("<ran_on>: S s, P photons/s").
+void add_mc_columns(CommandTable& table, const std::string& suffix,
+                    const std::vector<McEstimate>& estimates, bool nan_empty = false);
+void add_mc_timing(CommandTable& table, const std::string& ran_on, double seconds,
+                   std::uint64_t photons);
 
 // The CSV: "# " + each meta line, the header, one row per sample.
 void write_csv(const CommandTable& table, std::ostream& out);

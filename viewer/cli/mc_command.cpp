@@ -274,22 +274,14 @@ CommandTable mc_table(const std::vector<std::string>& args, const Arguments& a,
   std::snprintf(text, sizeof text, "%.6g (1 within %.2g)", sum, within);
   t.add("sum", std::string("reflected + absorbed + specular + lost = ") + text,
         {{"value", sum}, {"within", within}});
-  std::snprintf(text, sizeof text, "%.4g s, %.4g photons/s", seconds, double(o.photons) / seconds);
-  t.add("timing", (device ? device->describe() : std::string("cpu")) + ": " + text,
-        {{"seconds", seconds}, {"photons_per_second", double(o.photons) / seconds}});
+  add_mc_timing(t, device ? device->describe() : std::string("cpu"), seconds, o.photons);
   if (!d.note.empty()) t.add("note", d.note);
 
   // NaN (no sphere solution) is an empty cell.
   constexpr bool kNanEmpty = true;
-  std::vector<double> mc, mc_stderr;
-  for (const McEstimate& e : r.exitance) {
-    mc.push_back(e.value);
-    mc_stderr.push_back(e.standard_error);
-  }
   t.add_numbers(directional ? "angle_deg" : "distance_mm",
                 directional ? r.ring_angle_deg : r.ring_centre_mm, kNanEmpty);
-  t.add_numbers("mc", mc, kNanEmpty);
-  t.add_numbers("mc_stderr", mc_stderr, kNanEmpty);
+  add_mc_columns(t, "", r.exitance, kNanEmpty);
   t.add_numbers("exact", d.exact, kNanEmpty);
   t.add_numbers("dipole", d.dipole, kNanEmpty);
   t.add_numbers("model", d.model, kNanEmpty);

@@ -108,22 +108,13 @@ CommandTable mc_ellipsoid_lit_table(const std::vector<std::string>& args, const 
   t.add("rules", "rules, lit at the ring's centre angle on the sphere of the curvature at the point "
                  "whose normal is there: planar = the flat surface; mean = (kappa_section + "
                  "kappa_across)/2; directional = kappa_section, along the light's gradient");
-  char text[160];
-  std::snprintf(text, sizeof text, "%.4g s, %.4g photons/s", seconds, double(walk.photons) / seconds);
-  t.add("timing", ran_on + ": " + text,
-        {{"seconds", seconds}, {"photons_per_second", double(walk.photons) / seconds}});
+  add_mc_timing(t, ran_on, seconds, walk.photons);
   constexpr bool kNanEmpty = true;
   t.add_numbers("angle_deg", r.ring_centre_mm);
   t.add_numbers("planar", rules.planar, kNanEmpty);
   for (std::size_t k = 0; k < o.sector_deg.size(); ++k) {
     const std::string phi = format_number(o.sector_deg[k]);
-    std::vector<double> mc, se;
-    for (const McEstimate& e : r.exitance[k]) {
-      mc.push_back(e.value);
-      se.push_back(e.standard_error);
-    }
-    t.add_numbers("mc_" + phi, mc);
-    t.add_numbers("mc_stderr_" + phi, se);
+    add_mc_columns(t, "_" + phi, r.exitance[k]);
     t.add_numbers("mean_" + phi, rules.mean[k], kNanEmpty);
     t.add_numbers("directional_" + phi, rules.directional[k], kNanEmpty);
   }
@@ -181,22 +172,14 @@ CommandTable mc_ellipsoid_table(const std::vector<std::string>& args, const Argu
   std::snprintf(text, sizeof text, "%.6g +- %.2g", r.reflected.value, r.reflected.standard_error);
   t.add("reflected", std::string("total diffuse reflectance = ") + text,
         {{"value", r.reflected.value}, {"stderr", r.reflected.standard_error}});
-  std::snprintf(text, sizeof text, "%.4g s, %.4g photons/s", seconds, double(walk.photons) / seconds);
-  t.add("timing", ran_on + ": " + text,
-        {{"seconds", seconds}, {"photons_per_second", double(walk.photons) / seconds}});
+  add_mc_timing(t, ran_on, seconds, walk.photons);
   constexpr bool kNanEmpty = true;
   t.add_numbers("distance_mm", r.ring_centre_mm);
   t.add_numbers("planar", rules.planar, kNanEmpty);
   t.add_numbers("mean", rules.mean[0], kNanEmpty);
   for (std::size_t k = 0; k < o.sector_deg.size(); ++k) {
     const std::string phi = format_number(o.sector_deg[k]);
-    std::vector<double> mc, se;
-    for (const McEstimate& e : r.exitance[k]) {
-      mc.push_back(e.value);
-      se.push_back(e.standard_error);
-    }
-    t.add_numbers("mc_" + phi, mc);
-    t.add_numbers("mc_stderr_" + phi, se);
+    add_mc_columns(t, "_" + phi, r.exitance[k]);
     t.add_numbers("directional_" + phi, rules.directional[k], kNanEmpty);
     t.add_numbers("first_order_" + phi, rules.first_order[k], kNanEmpty);
   }

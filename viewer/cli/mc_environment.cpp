@@ -86,18 +86,10 @@ CommandTable mc_environment_table(const std::vector<std::string>& args, const Ar
   std::snprintf(text, sizeof text, "%.6g +- %.2g", r.reflected.value, r.reflected.standard_error);
   t.add("reflected", std::string("diffusely reflected fraction of the power on the sphere = ") + text,
         {{"value", r.reflected.value}, {"stderr", r.reflected.standard_error}});
-  std::snprintf(text, sizeof text, "%.4g s, %.4g photons/s", seconds, double(walk.photons) / seconds);
-  t.add("timing", std::string("cpu: ") + text,
-        {{"seconds", seconds}, {"photons_per_second", double(walk.photons) / seconds}});
-  std::vector<double> mc, se;
-  for (const McEstimate& e : r.exitance) {
-    mc.push_back(e.value);
-    se.push_back(e.standard_error);
-  }
+  add_mc_timing(t, "cpu", seconds, walk.photons);
   t.add_numbers("theta_deg", r.theta_deg);
   t.add_numbers("phi_deg", r.phi_deg);
-  t.add_numbers("mc", mc);
-  t.add_numbers("mc_stderr", se);
+  add_mc_columns(t, "", r.exitance);
   t.add_numbers("exact", d.values[0]);
   t.add_numbers("dipole", d.values[1]);
   t.add_numbers("local", d.values[2]);
